@@ -1,0 +1,13 @@
+cmake_minimum_required(VERSION 3.16)
+project(prec_learning)
+find_package(catkin REQUIRED COMPONENTS roscpp std_msgs std_srvs diagnostic_updater prec_msgs prec_core actionlib actionlib_msgs)
+catkin_package()
+# nodes/*.cpp become executables, test/*.test become rostests (see prec_flags.cmake).
+prec_add_nodes_and_rostests(prec_core)
+
+# The `prec` command-line tool: cli/main.cpp dispatches to subcommands that register
+# themselves from cli/<command>.cpp, so each command lives in its own file.
+file(GLOB PREC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(prec ${PREC_CLI_SOURCES})
+target_link_libraries(prec prec_core)
+prec_set_flags(prec)
