@@ -16,34 +16,66 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/prec_flags.cmake)
 
 catkin_package(
   INCLUDE_DIRS . ${EIGEN3_INCLUDE_DIR}
-  LIBRARIES prec_core
+  LIBRARIES prec_core_util prec_core_nn prec_core_data prec_core_world prec_core_users prec_core_learning prec_core_eval prec_core_deploy
   CFG_EXTRAS prec_flags.cmake)
 
-# Every module folder contributes its .cpp files; tests (*_test.cpp) and benchmarks
-# (*_bench.cpp) sit beside the code and are picked up by name, so adding a module
-# touches nothing here.
-set(PREC_MODULES util nn world data users learning eval deploy)
-set(CORE_SOURCES)
+# One library per module, so a module builds and tests on its own (building nn_test
+# compiles util and nn only). Each module folder contributes its .cpp files; tests
+# (*_test.cpp) and benchmarks (*_bench.cpp) sit beside the code and are picked up by name.
+# prec_core is the aggregate that nodes and the CLI link.
+#   module    depends on
+set(PREC_DEPS_util     "")
+set(PREC_DEPS_nn       util)
+set(PREC_DEPS_data     util)
+set(PREC_DEPS_world    util data)
+set(PREC_DEPS_users    util data)
+set(PREC_DEPS_learning util nn data users)
+set(PREC_DEPS_eval     util data users learning world)
+set(PREC_DEPS_deploy   util nn learning)
+set(PREC_MODULES util nn data world users learning eval deploy)
+
+set(PREC_MODULE_LIBS)
 foreach(mod ${PREC_MODULES})
   file(GLOB_RECURSE mod_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/*.cpp)
   list(FILTER mod_sources EXCLUDE REGEX "_(test|bench)\\.cpp$")
-  list(APPEND CORE_SOURCES ${mod_sources})
+  set(lib prec_core_${mod})
+  if(mod_sources)
+    add_library(${lib} ${mod_sources})
+    target_include_directories(${lib} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+    target_link_libraries(${lib} PUBLIC Eigen3::Eigen Threads::Threads)
+    foreach(dep ${PREC_DEPS_${mod}})
+      target_link_libraries(${lib} PUBLIC prec_core_${dep})
+    endforeach()
+    prec_set_flags(${lib})
+  else()
+    add_library(${lib} INTERFACE)
+    target_include_directories(${lib} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+    target_link_libraries(${lib} INTERFACE Eigen3::Eigen Threads::Threads)
+    foreach(dep ${PREC_DEPS_${mod}})
+      target_link_libraries(${lib} INTERFACE prec_core_${dep})
+    endforeach()
+  endif()
+  list(APPEND PREC_MODULE_LIBS ${lib})
 endforeach()
+# Third-party libraries, by the module that needs them.
+target_link_libraries(prec_core_nn PUBLIC ${OPENBLAS_LIB})
+target_link_libraries(prec_core_data PUBLIC ${HDF5_C_LIBRARIES} ${SQLITE3_LIB})
+target_link_libraries(prec_core_world PUBLIC ${MUJOCO_LIB})
+target_link_libraries(prec_core_util PUBLIC yaml-cpp)
+target_compile_definitions(prec_core_util PUBLIC PREC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/..")
 
-add_library(prec_core ${CORE_SOURCES})
-target_include_directories(prec_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
-target_link_libraries(prec_core PUBLIC Eigen3::Eigen ${HDF5_C_LIBRARIES} ${MUJOCO_LIB}
-  ${SQLITE3_LIB} ${OPENBLAS_LIB} yaml-cpp Threads::Threads)
-target_compile_definitions(prec_core PUBLIC PREC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/..")
-prec_set_flags(prec_core)
+add_library(prec_core INTERFACE)
+target_link_libraries(prec_core INTERFACE ${PREC_MODULE_LIBS})
 
 if(CATKIN_ENABLE_TESTING)
-  file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-  foreach(src ${TEST_SOURCES})
-    get_filename_component(name ${src} NAME_WE)
-    catkin_add_gtest(${name} ${src} TIMEOUT 600)
-    target_link_libraries(${name} prec_core gtest_main)
-    prec_set_flags(${name})
+  foreach(mod ${PREC_MODULES})
+    file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/*_test.cpp)
+    foreach(src ${TEST_SOURCES})
+      get_filename_component(name ${src} NAME_WE)
+      catkin_add_gtest(${name} ${src} TIMEOUT 600)
+      target_link_libraries(${name} prec_core_${mod} gtest_main)
+      prec_set_flags(${name})
+    endforeach()
   endforeach()
 endif()
 
@@ -52,7 +84,8 @@ if(benchmark_FOUND)
   foreach(src ${BENCH_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} prec_core benchmark::benchmark)
+    string(REGEX REPLACE "^.*/src/([a-z]+)/.*$" "\\1" bench_mod ${src})
+    target_link_libraries(${name} prec_core_${bench_mod} benchmark::benchmark)
     prec_set_flags(${name})
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/prec_core)
   endforeach()

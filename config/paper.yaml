@@ -1,0 +1,51 @@
+# The seed paper's exact hyperparameters (PREC, appendix "Implementation Details").
+# Read by the `prec` CLI (yaml-cpp) and by the nodes (rosparam). quick.yaml and ci.yaml
+# override the scale only; every key is documented here with its paper value.
+spr:
+  hidden: [256, 256]      # encoder hidden widths, ReLU + dropout after each
+  latent: 128             # encoder output z
+  dropout: 0.1            # encoder dropout
+  lr: 3.0e-4              # AdamW learning rate
+  weight_decay: 1.0e-4    # AdamW decoupled weight decay
+  batch: 1024
+  epochs: 20
+  seed: 0
+reward_heads:
+  ensemble: 3             # MLPs per cluster; the reward is the mean logit
+  hidden: [128, 128]      # 128 -> 128 -> 128 -> 1
+  dropout: 0.1
+  lr: 3.0e-4
+  weight_decay: 1.0e-5
+  batch: 256              # segments per minibatch
+em:
+  nu: 0.05                # leak coefficient
+  init_epochs: 6          # head epochs at initialisation
+  iterations: 8           # (E-step, M-step) rounds
+  epochs_per_iteration: 3
+  seed: 0
+iql:
+  steps: 100000
+  batch: 256
+  lr: 3.0e-4
+  gamma: 0.99
+  expectile: 0.7          # tau
+  temperature: 3.0        # AWR beta
+  weight_clip: 100.0
+  polyak: 0.005
+  hidden: [256, 256, 256] # actor, twin Q and V
+data:
+  segment_length: 50
+  mix: [1, 2, 2]          # random : medium : expert episodes in the pool
+  transitions: 100000
+  users: 30
+  labels_per_user: 50     # clustering; welfare uses 50 (hopper, walker2d) or 100 (halfcheetah, ant)
+  eta: 0.5                # label threshold on w . phi
+noise:
+  # one of the five types is drawn uniformly per label
+  level1: {beta: 1.0, myopic: 0.90, mistake: 0.10, skip: 0.10, equal: 0.10}
+  level2: {beta: 0.5, myopic: 0.85, mistake: 0.20, skip: 0.25, equal: 0.20}
+eval:
+  rollout_episodes: 20
+  segment_length: 50
+  egalitarian_fraction: 0.3
+  ks: [2, 3, 5]
