@@ -1,0 +1,52 @@
+#pragma once
+// The preference collector without ROS: validate a batch, commit the valid labels durably in
+// one transaction, and answer every label with an ack. The node only converts messages and
+// decides when a batch is full; this class is what the tests and benchmarks drive.
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "data/collected_label.h"
+#include "data/label_store.h"
+#include "data/segment_registry.h"
+
+namespace prec::data {
+
+struct CollectorCounts {
+  std::uint64_t stored_total = 0;                 // labels in the store (including earlier runs)
+  std::uint64_t duplicates_total = 0;             // since this collector started
+  std::uint64_t rejected_total = 0;               // since this collector started
+  std::uint64_t batches = 0;                      // commits since start
+  double last_commit_seconds = 0;                 // wall time of the last commit
+  std::map<std::string, std::uint64_t> per_user;  // stored labels per user
+  std::map<std::string, std::uint64_t> rejects_by_reason;  // reason code -> count
+};
+
+// Reason code of a label refused because the store failed (disk full, I/O error).
+inline constexpr const char* kStoreFailure = "store";
+
+class Collector {
+ public:
+  // Opens (or creates) the store. A store made for another env than the registry's is refused
+  // with prec::Error, so one database never mixes envs.
+  Collector(const std::string& db_path, SegmentRegistry registry);
+
+  // One ack per label, same order. Acks are returned only after the commit is durable; if the
+  // commit fails, every label that would have been stored is acked rejected ("store") and
+  // nothing already stored is touched.
+  std::vector<Ack> ingest(const std::vector<CollectedLabel>& labels);
+
+  CollectorCounts counts() const;
+  const LabelStore& store() const { return store_; }
+  const SegmentRegistry& registry() const { return registry_; }
+
+ private:
+  SegmentRegistry registry_;
+  LabelStore store_;
+  mutable std::mutex mutex_;  // one batch at a time; guards counts_
+  CollectorCounts counts_;
+};
+
+}  // namespace prec::data

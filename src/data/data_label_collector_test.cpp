@@ -1,0 +1,83 @@
+// The ROS-free collector: one ack per label in order, counts by user and by reject reason.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "data/collector.h"
+#include "data/label_test_support.h"
+#include "util/error.h"
+
+namespace prec::data {
+namespace {
+
+using testing::ScratchDir;
+using testing::tinyRegistry;
+using testing::validLabel;
+
+TEST(Collector, AcksEveryLabelInOrder) {
+  ScratchDir dir;
+  Collector c(dir.file("labels.db"), tinyRegistry());
+  auto acks = c.ingest({validLabel("a", "u1"), validLabel("b", "bad user"),
+                        validLabel("c", "u1", "3", 0.7f), validLabel("a", "u1"),
+                        validLabel("d", "u2", "42"), validLabel("e", "u2")});
+  ASSERT_EQ(acks.size(), 6u);
+  const std::vector<AckStatus> want = {AckStatus::kStored,   AckStatus::kRejected,
+                                       AckStatus::kRejected, AckStatus::kDuplicate,
+                                       AckStatus::kRejected, AckStatus::kStored};
+  const std::vector<std::string> codes = {"", "user_id", "value", "", "segment_id", ""};
+  for (std::size_t i = 0; i < acks.size(); ++i) {
+    EXPECT_EQ(acks[i].status, want[i]) << i;
+    EXPECT_EQ(acks[i].reason_code, codes[i]) << i;
+    EXPECT_EQ(acks[i].reason.empty(), codes[i].empty()) << i;
+  }
+  EXPECT_EQ(acks[2].reason, "value: 0.7 is not one of 0, 0.5, 1");
+  EXPECT_EQ(acks[4].label_id, "d");
+
+  const CollectorCounts n = c.counts();
+  EXPECT_EQ(n.stored_total, 2u);
+  EXPECT_EQ(n.duplicates_total, 1u);
+  EXPECT_EQ(n.rejected_total, 3u);
+  EXPECT_EQ(n.per_user.at("u1"), 1u);
+  EXPECT_EQ(n.per_user.at("u2"), 1u);
+  EXPECT_EQ(n.rejects_by_reason.at("user_id"), 1u);
+  EXPECT_EQ(n.rejects_by_reason.at("value"), 1u);
+  EXPECT_EQ(n.rejects_by_reason.at("segment_id"), 1u);
+  EXPECT_EQ(c.store().count(), 2u);
+}
+
+TEST(Collector, RejectsDoNotTouchStoredLabels) {
+  ScratchDir dir;
+  Collector c(dir.file("labels.db"), tinyRegistry());
+  c.ingest({validLabel("keep", "u1", "2", 0.0f)});
+  // A rejected label with a stored id changes nothing.
+  c.ingest({validLabel("keep", "u1", "2", NAN), validLabel("keep", "", "2", 1.0f)});
+  std::vector<CollectedLabel> all;
+  c.store().forEach([&](const CollectedLabel& l) { all.push_back(l); });
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_EQ(all[0].value, 0.0f);
+}
+
+TEST(Collector, CountsSurviveRestart) {
+  ScratchDir dir;
+  const std::string db = dir.file("labels.db");
+  { Collector(db, tinyRegistry()).ingest({validLabel("a", "u1"), validLabel("b", "u2")}); }
+  Collector c(db, tinyRegistry());
+  EXPECT_EQ(c.counts().stored_total, 2u);
+  EXPECT_EQ(c.counts().per_user.at("u2"), 1u);
+  EXPECT_EQ(c.ingest({validLabel("a", "u1")})[0].status, AckStatus::kDuplicate);
+}
+
+TEST(Collector, RefusesAStoreOfAnotherEnv) {
+  ScratchDir dir;
+  const std::string db = dir.file("labels.db");
+  { Collector(db, tinyRegistry()).ingest({validLabel("a")}); }
+  try {
+    Collector(db, SegmentRegistry("walker2d", 17, 6, 10, 50));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("walker2d"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace prec::data
