@@ -1,0 +1,39 @@
+#pragma once
+// A robot is data plus one rule: its MJCF, frame skip, observation layout, reward weights,
+// reset noise, and its health predicate (shared FACTS.md). MujocoEnv runs any of them.
+#include <functional>
+#include <limits>
+#include <string>
+
+#include <mujoco/mujoco.h>
+
+namespace prec::world {
+
+struct RobotSpec {
+  std::string name;
+  const char* xml = nullptr;
+  int frame_skip = 1;
+  // Observation: qpos[obs_qpos_skip:] followed by clip(qvel, +-qvel_clip).
+  int obs_qpos_skip = 1;
+  double qvel_clip = std::numeric_limits<double>::infinity();
+  // Reward: dx/dt of qpos[0] + healthy_reward - ctrl_cost_weight * sum(a^2).
+  double healthy_reward = 0;
+  double ctrl_cost_weight = 0;
+  // Reset: qpos0 + U(-qpos_noise, qpos_noise); qvel is U(+-qvel_noise) or qvel_noise * N(0,1).
+  double qpos_noise = 0;
+  double qvel_noise = 0;
+  bool qvel_noise_gaussian = false;
+  // False ends the episode (terminated). Empty means the robot never terminates.
+  std::function<bool(const mjModel*, const mjData*)> healthy;
+};
+
+// Hopper and Walker2d share everything but the model and the health rule: frame skip 4,
+// obs qpos[1:] + clip(qvel, 10), reward weights 1 and 1e-3, reset noise U(+-5e-3).
+RobotSpec planarWalkerSpec(const std::string& name, const char* xml);
+
+RobotSpec hopperSpec();
+RobotSpec walker2dSpec();
+RobotSpec halfcheetahSpec();
+RobotSpec antSpec();
+
+}  // namespace prec::world
