@@ -69,7 +69,8 @@ endfunction()
 prec_module_link(nn ${OPENBLAS_LIB})
 prec_module_link(data ${HDF5_C_LIBRARIES} ${SQLITE3_LIB})
 prec_module_link(world ${MUJOCO_LIB})
-prec_module_link(util yaml-cpp)
+# OpenBLAS sits under util because EIGEN_USE_BLAS is set for every target (prec_flags.cmake).
+prec_module_link(util yaml-cpp ${OPENBLAS_LIB})
 target_compile_definitions(prec_core_util PUBLIC PREC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/..")
 
 add_library(prec_core INTERFACE)

@@ -5,6 +5,9 @@ option(PREC_NATIVE "Optimise for the build machine's CPU" ON)
 function(prec_set_flags target)
   set_target_properties(${target} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-deprecated-copy)
+  # Eigen's float/double products go to OpenBLAS sgemm/dgemm. Set for every target alike:
+  # mixing TUs with and without it would let the linker pick either GEMM kernel (ODR).
+  target_compile_definitions(${target} PRIVATE EIGEN_USE_BLAS)
   if(PREC_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
   endif()
