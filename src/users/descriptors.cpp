@@ -1,0 +1,245 @@
+#include "users/descriptors.h"
+
+#include <cmath>
+
+#include <yaml-cpp/yaml.h>
+
+#include "util/error.h"
+
+namespace prec::users {
+namespace {
+
+// Where each per-step quantity sits in an env's observation (FACTS.md layouts).
+// Planar robots: qpos[1:] = z, pitch, joints; then qvel = vx, vz, pitch rate, joint rates.
+// Ant: qpos[2:] = z, quat (w,x,y,z), 8 joints; qvel = v (3), angular velocity (3), 8 joint rates.
+struct Layout {
+  bool planar = true;
+  int joints = 0;
+  int obs_min = 0;  // the first obs_min entries follow the layout (ant may carry contact forces)
+  int vel = 0;      // index of vx
+  int joint_vel = 0;
+};
+
+Layout layoutFor(const std::string& env) {
+  Layout l;
+  if (env == "hopper") {
+    l.joints = 3;
+  } else if (env == "walker2d" || env == "halfcheetah") {
+    l.joints = 6;
+  } else if (env == "ant") {
+    l.planar = false;
+    l.joints = 8;
+    l.obs_min = 27;
+    l.vel = 13;
+    l.joint_vel = 19;
+    return l;
+  } else {
+    throw Error(
+        msg("descriptors: env '", env, "' is not one of hopper, walker2d, halfcheetah, ant"));
+  }
+  l.obs_min = 5 + 2 * l.joints;
+  l.vel = 2 + l.joints;
+  l.joint_vel = 5 + l.joints;
+  return l;
+}
+
+bool isLocomotionWalker(const std::string& env) {
+  return env == "hopper" || env == "walker2d";
+}
+
+// Torso tilt from upright (rad) and its rate: planar pitch, or the ant's angle between body z
+// and world z from the quaternion with its roll/pitch angular velocity.
+void tilt(const Layout& l, const float* o, double* angle, double* rate) {
+  if (l.planar) {
+    *angle = o[1];
+    *rate = o[l.vel + 2];
+    return;
+  }
+  const double w = o[1], x = o[2], y = o[3], z = o[4];
+  *angle = 2.0 * std::atan2(std::sqrt(x * x + y * y), std::sqrt(w * w + z * z));
+  *rate = std::hypot(static_cast<double>(o[l.vel + 3]), static_cast<double>(o[l.vel + 4]));
+}
+
+// Postural stability raw: sqrt(sum_t u_t (theta_t^2 + (tau * omega_t)^2)), rad.
+double postureRaw(const DescriptorParams& p, const Layout& l, const SegmentView& s,
+                  const std::vector<double>& u) {
+  double acc = 0;
+  for (int t = 0; t < s.length; ++t) {
+    double a, r;
+    tilt(l, s.obs + t * s.obs_dim, &a, &r);
+    acc += u[t] * (a * a + p.rate_tau * p.rate_tau * r * r);
+  }
+  return std::sqrt(acc);
+}
+
+// Energy raw: sum_t u_t mean_j |a_tj * qdot_tj|, normalised actuator power (actions in [-1,1]).
+double energyRaw(const Layout& l, const SegmentView& s, const std::vector<double>& u) {
+  double acc = 0;
+  for (int t = 0; t < s.length; ++t) {
+    const float* o = s.obs + t * s.obs_dim;
+    const float* a = s.act + t * s.act_dim;
+    double power = 0;
+    for (int j = 0; j < l.joints; ++j) power += std::abs(double(a[j]) * o[l.joint_vel + j]);
+    acc += u[t] * power / l.joints;
+  }
+  return acc;
+}
+
+// Gait regularity raw: share of joint-rate variance that changes from one step to the next,
+//   sum_t u_t |qd_t - qd_{t-1}|^2 / (2 sum_t u_t |qd_t - mean_u qd|^2).
+// About 1 for white jitter, near 0 for a smooth rhythmic gait; scale-free, so it does not
+// measure how much the joints move (that is energy's job).
+double gaitRaw(const Layout& l, const SegmentView& s, const std::vector<double>& u) {
+  const int J = l.joints;
+  std::vector<double> mean(J, 0.0);
+  for (int t = 0; t < s.length; ++t)
+    for (int j = 0; j < J; ++j) mean[j] += u[t] * s.obs[t * s.obs_dim + l.joint_vel + j];
+  double var = 0, diff = 0, diff_w = 0;
+  for (int t = 0; t < s.length; ++t) {
+    const float* o = s.obs + t * s.obs_dim + l.joint_vel;
+    for (int j = 0; j < J; ++j) var += u[t] * (o[j] - mean[j]) * (o[j] - mean[j]);
+    if (t == 0) continue;
+    const float* prev = o - s.obs_dim;
+    double d = 0;
+    for (int j = 0; j < J; ++j) d += (double(o[j]) - prev[j]) * (double(o[j]) - prev[j]);
+    diff += u[t] * d;
+    diff_w += u[t];
+  }
+  if (diff_w <= 0) return 0;
+  return (diff / diff_w) / (2.0 * var + 1e-12);
+}
+
+// Planar velocity used for direction: (vx, vz) for halfcheetah, (vx, vy) for ant.
+void planarVelocity(const Layout& l, const float* o, double* vx, double* vy) {
+  *vx = o[l.vel];
+  *vy = o[l.vel + 1];
+}
+
+// Directional consistency raw: 1 - |sum_t u_t v_t| / sum_t u_t |v_t| (1 - resultant length):
+// 0 when the body moves along one direction throughout, near 1 when it wanders.
+double directionRaw(const Layout& l, const SegmentView& s, const std::vector<double>& u) {
+  double sx = 0, sy = 0, norm = 0;
+  for (int t = 0; t < s.length; ++t) {
+    double vx, vy;
+    planarVelocity(l, s.obs + t * s.obs_dim, &vx, &vy);
+    sx += u[t] * vx;
+    sy += u[t] * vy;
+    norm += u[t] * std::hypot(vx, vy);
+  }
+  if (norm <= 0) return 1;
+  return 1.0 - std::hypot(sx, sy) / norm;
+}
+
+// Target-speed tracking raw: sqrt(sum_t u_t (vx_t - v*)^2), m/s.
+double speedRaw(const DescriptorParams& p, const Layout& l, const SegmentView& s,
+                const std::vector<double>& u) {
+  double acc = 0;
+  for (int t = 0; t < s.length; ++t) {
+    const double e = s.obs[t * s.obs_dim + l.vel] - p.target_speed;
+    acc += u[t] * e * e;
+  }
+  return std::sqrt(acc);
+}
+
+Squash readSquash(const YAML::Node& n, const std::string& where) {
+  if (!n || !n["center"] || !n["scale"])
+    throw Error(msg("descriptors: ", where, " needs {center, scale}"));
+  Squash s{n["center"].as<double>(), n["scale"].as<double>()};
+  if (!(s.scale > 0)) throw Error(msg("descriptors: ", where, ".scale ", s.scale, " must be > 0"));
+  return s;
+}
+
+}  // namespace
+
+std::string defaultDescriptorConfig() {
+  return std::string(PREC_SOURCE_DIR) + "/config/descriptors.yaml";
+}
+
+DescriptorParams loadDescriptorParams(const std::string& yaml_path, const std::string& env) {
+  layoutFor(env);  // rejects an unknown env by name
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(yaml_path);
+  } catch (const std::exception& e) {
+    throw Error(msg("descriptors: cannot read ", yaml_path, ": ", e.what()));
+  }
+  const YAML::Node d = root["descriptors"];
+  if (!d || !d[env]) throw Error(msg("descriptors: ", yaml_path, " has no descriptors.", env));
+  const YAML::Node e = d[env];
+  DescriptorParams p;
+  p.env = env;
+  if (d["eps"]) p.eps = d["eps"].as<double>();
+  if (e["rate_tau"]) p.rate_tau = e["rate_tau"].as<double>();
+  if (e["target_speed"]) p.target_speed = e["target_speed"].as<double>();
+  const bool walker = isLocomotionWalker(env);
+  const std::array<std::string, 3> keys =
+      walker ? std::array<std::string, 3>{"energy", "posture", "gait"}
+             : std::array<std::string, 3>{"posture", "direction", "speed"};
+  const std::array<std::string, 3> names =
+      walker
+          ? std::array<std::string, 3>{"energy_efficiency", "postural_stability", "gait_regularity"}
+          : std::array<std::string, 3>{"postural_stability", "directional_consistency",
+                                       "target_speed_tracking"};
+  for (int k = 0; k < 3; ++k) {
+    p.names[k] = names[k];
+    p.squash[k] = readSquash(e[keys[k]], "descriptors." + env + "." + keys[k]);
+  }
+  if (!walker && !e["target_speed"])
+    throw Error(msg("descriptors: descriptors.", env, ".target_speed is missing"));
+  return p;
+}
+
+int forwardVelocityIndex(const std::string& env) {
+  return layoutFor(env).vel;
+}
+
+std::vector<double> uniformWeights(int length) {
+  return std::vector<double>(length > 0 ? length : 0, length > 0 ? 1.0 / length : 0.0);
+}
+
+std::vector<double> myopicWeights(int length, double lambda) {
+  if (!(lambda > 0 && lambda <= 1)) throw Error(msg("myopic lambda ", lambda, " is not in (0, 1]"));
+  std::vector<double> u(length > 0 ? length : 0);
+  double sum = 0, w = 1;
+  for (int t = length - 1; t >= 0; --t, w *= lambda) {  // u_T = 1, u_{T-1} = lambda, ...
+    u[t] = w;
+    sum += w;
+  }
+  for (double& x : u) x /= sum;
+  return u;
+}
+
+Eigen::Vector3d rawDescriptors(const DescriptorParams& p, const SegmentView& seg,
+                               const std::vector<double>& u) {
+  const Layout l = layoutFor(p.env);
+  if (seg.length < 2) throw Error(msg("segment length ", seg.length, " must be at least 2"));
+  if (seg.obs_dim < l.obs_min)
+    throw Error(msg("segment obs_dim ", seg.obs_dim, " is smaller than ", p.env, "'s ", l.obs_min));
+  if (seg.act_dim != l.joints)
+    throw Error(msg("segment act_dim ", seg.act_dim, " is not ", p.env, "'s ", l.joints));
+  if (static_cast<int>(u.size()) != seg.length)
+    throw Error(msg("step weights: size ", u.size(), " is not the segment length ", seg.length));
+  if (isLocomotionWalker(p.env))
+    return {energyRaw(l, seg, u), postureRaw(p, l, seg, u), gaitRaw(l, seg, u)};
+  return {postureRaw(p, l, seg, u), directionRaw(l, seg, u), speedRaw(p, l, seg, u)};
+}
+
+Eigen::Vector3d squashRaw(const DescriptorParams& p, const Eigen::Vector3d& raw) {
+  Eigen::Vector3d phi;
+  for (int k = 0; k < 3; ++k) {
+    const double g = std::log(p.eps + raw[k]);
+    phi[k] = 1.0 / (1.0 + std::exp((g - p.squash[k].center) / p.squash[k].scale));
+  }
+  return phi;
+}
+
+Eigen::Vector3d describe(const DescriptorParams& p, const SegmentView& seg,
+                         const std::vector<double>& u) {
+  return squashRaw(p, rawDescriptors(p, seg, u));
+}
+
+Eigen::Vector3d describe(const DescriptorParams& p, const SegmentView& seg) {
+  return describe(p, seg, uniformWeights(seg.length));
+}
+
+}  // namespace prec::users

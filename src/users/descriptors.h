@@ -1,0 +1,66 @@
+#pragma once
+// The trajectory descriptors phi_e(tau) in [0,1]^3 (docs/users.md has every formula).
+//   hopper, walker2d:    [energy efficiency, postural stability, gait regularity]
+//   halfcheetah, ant:    [postural stability, directional consistency, target-speed tracking]
+// Each component is a weighted statistic of per-step quantities with step weights u_t
+// (uniform by default; the myopic noise passes u_t proportional to lambda^(T-t)), mapped to
+// [0,1] by a calibrated logistic squash of its logarithm. The constants live in
+// config/descriptors.yaml.
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace prec::users {
+
+// One segment as stored in a pool: row-major T x obs_dim states and T x act_dim actions.
+struct SegmentView {
+  const float* obs = nullptr;
+  const float* act = nullptr;
+  int length = 0;
+  int obs_dim = 0;
+  int act_dim = 0;
+};
+
+// phi = 1 / (1 + exp(sign * (g - center) / scale)) with g = log(eps + raw statistic);
+// sign = +1 because every raw statistic is "lower is better".
+struct Squash {
+  double center = 0;
+  double scale = 1;
+};
+
+struct DescriptorParams {
+  std::string env;
+  std::array<std::string, 3> names;
+  std::array<Squash, 3> squash;
+  double eps = 1e-3;        // floor inside the log, keeps g finite for a perfect segment
+  double rate_tau = 0.1;    // s: pitch rate counts as tau * rate in postural stability
+  double target_speed = 0;  // m/s: halfcheetah, ant target-speed tracking
+};
+
+// Loads the descriptors: section of a YAML file (config/descriptors.yaml) for one env.
+// Throws prec::Error naming the env or key when missing.
+DescriptorParams loadDescriptorParams(const std::string& yaml_path, const std::string& env);
+// Default location: <source>/config/descriptors.yaml.
+std::string defaultDescriptorConfig();
+
+// Index of the forward velocity vx in the env's observation (FACTS.md layouts).
+int forwardVelocityIndex(const std::string& env);
+
+std::vector<double> uniformWeights(int length);
+// u_t = lambda^(T-t) / sum_t' lambda^(T-t'), t = 1..T: the last step weighs most.
+std::vector<double> myopicWeights(int length, double lambda);
+
+// The three raw "lower is better" statistics before the squash (for calibration).
+// Throws prec::Error naming the field when dims do not match the env or u has the wrong size.
+Eigen::Vector3d rawDescriptors(const DescriptorParams& p, const SegmentView& seg,
+                               const std::vector<double>& u);
+// phi_e(tau) in [0,1]^3.
+Eigen::Vector3d describe(const DescriptorParams& p, const SegmentView& seg,
+                         const std::vector<double>& u);
+Eigen::Vector3d describe(const DescriptorParams& p, const SegmentView& seg);
+Eigen::Vector3d squashRaw(const DescriptorParams& p, const Eigen::Vector3d& raw);
+
+}  // namespace prec::users

@@ -1,0 +1,33 @@
+#pragma once
+// Preference distributions on the 2-simplex: every user's ground-truth weight w_i.
+//   two_groups, three_groups: users split evenly (user i in group i mod G) around group
+//     centres, each w_i ~ Dirichlet(concentration * centre).
+//   edge:   near the simplex's edges: a random edge (a, b), w = (1 - e) (t e_a + (1 - t) e_b) +
+//           e e_c with t ~ U(0, 1) and e ~ U(0, edge_width).
+//   random: uniform on the simplex, Dirichlet(1, 1, 1).
+// Parameters come from config/users.yaml (preferences:); every draw takes the given seed.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace prec::users {
+
+struct PreferenceParams {
+  std::vector<Eigen::Vector3d> two_groups;  // group centres, on the simplex
+  std::vector<Eigen::Vector3d> three_groups;
+  double concentration = 50;  // Dirichlet concentration around a centre
+  double edge_width = 0.1;    // max weight of the third feature for edge
+};
+
+const std::vector<std::string>& distNames();  // two_groups three_groups edge random
+
+// Reads the preferences: section; throws prec::Error naming the key when it is malformed.
+PreferenceParams loadPreferenceParams(const std::string& yaml_path);
+
+// N x 3, each row on the simplex. Throws prec::Error naming the value for an unknown dist.
+Eigen::MatrixXd samplePreferences(const std::string& dist, int users, std::uint64_t seed,
+                                  const PreferenceParams& p);
+
+}  // namespace prec::users

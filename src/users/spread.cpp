@@ -1,0 +1,146 @@
+#include "users/spread.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "users/scripted_users.h"
+#include "util/error.h"
+
+namespace prec::users {
+namespace {
+
+std::vector<double> column(const Eigen::MatrixXd& m, int c) {
+  return std::vector<double>(m.col(c).data(), m.col(c).data() + m.rows());
+}
+
+// Mean forward velocity of a segment (obs index of vx, per FACTS.md layouts).
+double meanForwardSpeed(const data::Pool& pool, std::int64_t j) {
+  const SegmentView v = segmentView(pool, j);
+  const int vx = forwardVelocityIndex(pool.env);
+  double s = 0;
+  for (int t = 0; t < v.length; ++t) s += v.obs[t * v.obs_dim + vx];
+  return s / v.length;
+}
+
+}  // namespace
+
+double percentile(std::vector<double> values, double q) {
+  if (values.empty()) throw Error("percentile of an empty set");
+  std::sort(values.begin(), values.end());
+  const double pos = q / 100.0 * (values.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (pos - lo) * (values[hi] - values[lo]);
+}
+
+Eigen::MatrixXd describePool(const data::Pool& pool, const DescriptorParams& p) {
+  const auto n = static_cast<std::int64_t>(pool.segment_starts.size());
+  Eigen::MatrixXd phi(n, 3);
+  const std::vector<double> u = uniformWeights(pool.segment_length);
+  for (std::int64_t j = 0; j < n; ++j)
+    phi.row(j) = describe(p, segmentView(pool, j), u).transpose();
+  return phi;
+}
+
+SpreadStats spreadOf(const Eigen::MatrixXd& phi, const std::array<std::string, 3>& names,
+                     const SpreadThresholds& t) {
+  if (phi.rows() < 2 || phi.cols() != 3)
+    throw Error(msg("spread needs at least 2 segments x 3 descriptors, got ", phi.rows(), " x ",
+                    phi.cols()));
+  SpreadStats s;
+  s.names = names;
+  s.segments = static_cast<int>(phi.rows());
+  // Plain loops: Eigen's vectorised reductions trip GCC 12's -Wmaybe-uninitialized here.
+  const Eigen::Index n = phi.rows();
+  s.mean.setZero();
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) s.mean[c] += phi(i, c) / double(n);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        cov(a, b) += (phi(i, a) - s.mean[a]) * (phi(i, b) - s.mean[b]) / double(n - 1);
+  for (int c = 0; c < 3; ++c) {
+    s.std[c] = std::sqrt(cov(c, c));
+    const auto col = column(phi, c);
+    s.p05[c] = percentile(col, 5);
+    s.p95[c] = percentile(col, 95);
+  }
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) s.corr(a, b) = cov(a, b) / std::max(1e-12, s.std[a] * s.std[b]);
+  for (int c = 0; c < 3; ++c) {
+    if (s.std[c] < t.min_std)
+      s.failures.push_back(msg(names[c], ": std ", s.std[c], " < ", t.min_std));
+    if (s.p95[c] - s.p05[c] < t.min_range)
+      s.failures.push_back(msg(names[c], ": p95-p05 ", s.p95[c] - s.p05[c], " < ", t.min_range));
+  }
+  for (int a = 0; a < 3; ++a)
+    for (int b = a + 1; b < 3; ++b)
+      if (std::abs(s.corr(a, b)) > t.max_abs_corr)
+        s.failures.push_back(msg(names[a], " vs ", names[b], ": |corr| ", std::abs(s.corr(a, b)),
+                                 " > ", t.max_abs_corr));
+  s.pass = s.failures.empty();
+  return s;
+}
+
+SpreadStats describeSpread(const data::Pool& pool, const DescriptorParams& p,
+                           const SpreadThresholds& t) {
+  return spreadOf(describePool(pool, p), p.names, t);
+}
+
+std::string formatSpread(const SpreadStats& s) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(3);
+  o << "descriptor spread over " << s.segments << " segments\n";
+  o << std::left << std::setw(26) << "component"
+    << "  mean    std  p05    p95    range\n";
+  for (int c = 0; c < 3; ++c)
+    o << std::left << std::setw(26) << s.names[c] << "  " << s.mean[c] << "  " << s.std[c] << "  "
+      << s.p05[c] << "  " << s.p95[c] << "  " << s.p95[c] - s.p05[c] << "\n";
+  o << "corr: (1,2) " << s.corr(0, 1) << "  (1,3) " << s.corr(0, 2) << "  (2,3) " << s.corr(1, 2)
+    << "\n";
+  o << "spread check (std >= 0.15, p95-p05 >= 0.5, |corr| <= 0.8): " << (s.pass ? "PASS" : "FAIL")
+    << "\n";
+  for (const auto& f : s.failures) o << "  " << f << "\n";
+  return o.str();
+}
+
+DescriptorParams calibrate(const data::Pool& pool, DescriptorParams p, double speed_quantile) {
+  const auto n = static_cast<std::int64_t>(pool.segment_starts.size());
+  if (n < 20) throw Error(msg("calibration needs at least 20 segments, the pool has ", n));
+  if (p.env == "halfcheetah" || p.env == "ant") {
+    std::vector<double> speeds;
+    for (std::int64_t j = 0; j < n; ++j) speeds.push_back(meanForwardSpeed(pool, j));
+    p.target_speed = percentile(speeds, speed_quantile);
+  }
+  const std::vector<double> u = uniformWeights(pool.segment_length);
+  std::array<std::vector<double>, 3> g;
+  for (std::int64_t j = 0; j < n; ++j) {
+    const Eigen::Vector3d raw = rawDescriptors(p, segmentView(pool, j), u);
+    for (int c = 0; c < 3; ++c) g[c].push_back(std::log(p.eps + raw[c]));
+  }
+  for (int c = 0; c < 3; ++c) {
+    p.squash[c].center = percentile(g[c], 50);
+    const double range = percentile(g[c], 95) - percentile(g[c], 5);
+    p.squash[c].scale = std::max(1e-6, range / (2.0 * std::log(9.0)));
+  }
+  return p;
+}
+
+std::string formatCalibration(const DescriptorParams& p) {
+  const bool walker = p.env == "hopper" || p.env == "walker2d";
+  const char* keys_w[3] = {"energy", "posture", "gait"};
+  const char* keys_c[3] = {"posture", "direction", "speed"};
+  std::ostringstream o;
+  o << std::setprecision(5);
+  o << "  " << p.env << ":\n    rate_tau: " << p.rate_tau << "\n";
+  if (!walker) o << "    target_speed: " << p.target_speed << "\n";
+  for (int c = 0; c < 3; ++c)
+    o << "    " << (walker ? keys_w[c] : keys_c[c]) << ": {center: " << p.squash[c].center
+      << ", scale: " << p.squash[c].scale << "}\n";
+  return o.str();
+}
+
+}  // namespace prec::users

@@ -1,0 +1,48 @@
+#pragma once
+// The descriptor-spread check of issue 3: over a pool's segments each component needs
+// std >= 0.15 and a 5th-95th percentile range >= 0.5, and every pairwise |corr| <= 0.8.
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "data/pool.h"
+#include "users/descriptors.h"
+
+namespace prec::users {
+
+struct SpreadThresholds {
+  double min_std = 0.15;
+  double min_range = 0.5;  // 95th minus 5th percentile
+  double max_abs_corr = 0.8;
+};
+
+struct SpreadStats {
+  std::array<std::string, 3> names;
+  Eigen::Vector3d mean, std, p05, p95;
+  Eigen::Matrix3d corr;  // Pearson
+  int segments = 0;
+  bool pass = false;
+  std::vector<std::string> failures;  // one line per failed rule, naming component and value
+};
+
+// phi of every segment of the pool (uniform step weights): segments x 3.
+Eigen::MatrixXd describePool(const data::Pool& pool, const DescriptorParams& p);
+// Percentile with linear interpolation between order statistics (numpy's default).
+double percentile(std::vector<double> values, double q);
+SpreadStats spreadOf(const Eigen::MatrixXd& phi, const std::array<std::string, 3>& names,
+                     const SpreadThresholds& t = {});
+SpreadStats describeSpread(const data::Pool& pool, const DescriptorParams& p,
+                           const SpreadThresholds& t = {});
+// A readable table of the stats and the verdict.
+std::string formatSpread(const SpreadStats& s);
+
+// Squash constants fitted to a pool: center = median of g = log(eps + raw), scale = the
+// 5th-95th range of g / (2 ln 9), so those percentiles map to 0.9 and 0.1. For halfcheetah
+// and ant the target speed is first set to the given quantile of segment mean forward speed.
+DescriptorParams calibrate(const data::Pool& pool, DescriptorParams p, double speed_quantile);
+// The YAML text of one env's entry, for config/descriptors.yaml.
+std::string formatCalibration(const DescriptorParams& p);
+
+}  // namespace prec::users
