@@ -1,0 +1,63 @@
+#include "world/planner_task.h"
+
+#include <algorithm>
+
+#include "util/error.h"
+
+namespace prec::world {
+
+RobotSpec robotSpec(const std::string& env) {
+  if (env == "hopper") return hopperSpec();
+  if (env == "walker2d") return walker2dSpec();
+  if (env == "halfcheetah") return halfcheetahSpec();
+  if (env == "ant") return antSpec();
+  throw Error(msg("env: value '", env, "' is not one of hopper, walker2d, halfcheetah, ant"));
+}
+
+void ctrlRange(const mjModel* m, std::vector<double>* lo, std::vector<double>* hi) {
+  lo->clear();
+  hi->clear();
+  for (int j = 0; j < m->nu; ++j) {
+    const bool limited = m->actuator_ctrllimited[j];
+    lo->push_back(limited ? m->actuator_ctrlrange[2 * j] : -1.0);
+    hi->push_back(limited ? m->actuator_ctrlrange[2 * j + 1] : 1.0);
+  }
+}
+
+PlannerTask::PlannerTask(std::string env, TaskWeights weights, TaskStyle style)
+    : env_(std::move(env)),
+      weights_(weights),
+      style_(style),
+      spec_(robotSpec(env_)),
+      free_base_(env_ == "ant") {}
+
+double PlannerTask::stepCost(const mjModel* m, const mjData* d, double x_before, double dt,
+                             const double* u, const double* u_prev) const {
+  const double vx = (d->qpos[0] - x_before) / dt;
+  double lateral = 0, z, tilt;
+  if (free_base_) {
+    lateral = d->qvel[1];
+    z = d->qpos[2];
+    const double qx = d->qpos[4], qy = d->qpos[5];
+    tilt = 2 * (qx * qx + qy * qy);  // 1 - (body z axis . world z axis)
+  } else {
+    z = d->qpos[1];
+    tilt = d->qpos[2] - style_.lean;
+  }
+  double usq = 0, dusq = 0;
+  for (int i = 0; i < m->nu; ++i) {
+    usq += u[i] * u[i];
+    dusq += (u[i] - u_prev[i]) * (u[i] - u_prev[i]);
+  }
+  const double low = std::max(0.0, style_.target_height - z);
+  const double dv = vx - style_.target_speed;
+  return weights_.vel * dv * dv + weights_.lateral * lateral * lateral +
+         weights_.height * low * low + weights_.upright * tilt * tilt +
+         weights_.ctrl * style_.ctrl_scale * usq + weights_.smooth * style_.smooth_scale * dusq;
+}
+
+bool PlannerTask::healthy(const mjModel* m, const mjData* d) const {
+  return !spec_.healthy || spec_.healthy(m, d);
+}
+
+}  // namespace prec::world

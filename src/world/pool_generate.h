@@ -1,0 +1,55 @@
+#pragma once
+// `prec pool generate`: runs the random, medium and expert behaviours on one robot and
+// collects their transitions into a Pool. The mix splits the transition budget between the
+// tiers (1:2:2 gives 20% random, 40% medium, 40% expert transitions, like concatenating
+// D4RL's datasets in that proportion); the tier's last episode is cut at its budget and
+// marked as a timeout. Deterministic for a seed, whatever the thread count.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "data/pool.h"
+#include "world/behaviour_mpc.h"
+
+namespace prec::world {
+
+struct GeneratorConfig {
+  MpcBehaviourSettings medium;
+  MpcBehaviourSettings expert;
+};
+
+// Reads the env's section of config/pools.yaml; errors name the file, env and key.
+GeneratorConfig loadGeneratorConfig(const std::string& yaml_path, const std::string& env);
+std::string defaultPoolConfig();  // <source>/config/pools.yaml
+
+struct GenerateOptions {
+  std::string env = "hopper";
+  std::size_t transitions = 100000;
+  std::array<int, 3> mix{1, 2, 2};  // random : medium : expert transitions
+  std::uint64_t seed = 0;
+  int threads = 2;
+  int segment_length = 50;
+  std::string config_path;  // empty: defaultPoolConfig()
+};
+
+// Parses "1:2:2" (three non-negative integers, not all zero); throws naming the value.
+std::array<int, 3> parseMix(const std::string& text);
+
+// progress(done) is called after every transition with the running total.
+data::Pool generatePool(const GenerateOptions& options,
+                        const std::function<void(std::size_t)>& progress = {});
+
+// Runs one behaviour for one episode from env.reset(reset_seed) and returns its
+// (undiscounted) return and length; used by the tier-return checks and the benchmark.
+struct EpisodeStats {
+  double ret = 0;
+  int length = 0;
+  bool fell = false;
+};
+EpisodeStats runEpisode(Env& env, Behaviour& behaviour, std::uint64_t seed, int max_steps);
+
+// D4RL-normalised score 100 (R - R_random) / (R_expert - R_random), FACTS.md references.
+double d4rlScore(const std::string& env, double ret);
+
+}  // namespace prec::world
