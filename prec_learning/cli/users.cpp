@@ -1,0 +1,193 @@
+// `prec users ...`: scripted users (src/users). Thin: parsing and printing only.
+//   sample       one label file for one env, distribution and noise level
+//   sample-all   every env x distribution x noise level in one go
+//   noise-rates  the realised share of labels changed per noise level and env pool
+//   describe     descriptor spread of a pool (optionally a CSV of phi for the plot script)
+//   calibrate    squash constants fitted to a pool, as YAML for config/descriptors.yaml
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "command.h"
+#include "data/label_io.h"
+#include "data/pool.h"
+#include "users/noise_rates.h"
+#include "users/preference_dists.h"
+#include "users/scripted_users.h"
+#include "users/spread.h"
+#include "util/error.h"
+#include "util/progress.h"
+
+namespace prec::cli {
+namespace {
+
+const char* kUsage =
+    "usage: prec users sample --env E --dist D --users N --labels M --noise 0|1|2 --seed S\n"
+    "                          --pool FILE --out labels.h5 [--config DIR] [--eta 0.5]\n"
+    "       prec users sample-all --pools DIR_OR_PATTERN --out DIR [--users 30 --labels 50\n"
+    "                          --seed 0 --envs hopper,walker2d,halfcheetah,ant]\n"
+    "       prec users noise-rates --pools DIR_OR_PATTERN [--seeds 3 --users 30 --labels 50]\n"
+    "       prec users describe --pool FILE [--csv phi.csv]\n"
+    "       prec users calibrate --pool FILE [--speed-quantile 50]\n"
+    "  a pools pattern contains {env} (data/pools/{env}.h5); a directory means DIR/{env}.h5\n";
+
+std::string configDir(const Flags& f) {
+  return f.get("config", std::string(PREC_SOURCE_DIR) + "/config");
+}
+
+users::UsersConfig config(const Flags& f, const std::string& env, int noise) {
+  const std::string dir = configDir(f);
+  return users::loadUsersConfig(env, noise, dir + "/descriptors.yaml", dir + "/users.yaml",
+                                dir + "/paper.yaml");
+}
+
+std::string poolPath(const std::string& pattern, const std::string& env) {
+  std::string p = pattern;
+  const auto at = p.find("{env}");
+  if (at == std::string::npos) return p + "/" + env + ".h5";
+  return p.replace(at, 5, env);
+}
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const auto comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    if (!item.empty()) out.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+int noiseFlag(const Flags& f) {
+  const long long n = f.getInt("noise", 0);
+  if (n < 0 || n > 2) throw Error(msg("flag --noise: ", n, " is not one of 0, 1, 2"));
+  return static_cast<int>(n);
+}
+
+users::SampleSpec spec(const Flags& f) {
+  users::SampleSpec s;
+  s.dist = f.get("dist", s.dist);
+  s.users = static_cast<int>(f.getInt("users", s.users));
+  s.labels_per_user = static_cast<int>(f.getInt("labels", s.labels_per_user));
+  s.seed = static_cast<std::uint64_t>(f.getInt("seed", 0));
+  s.eta = f.getDouble("eta", s.eta);
+  if (s.users < 1) throw Error(msg("flag --users: ", s.users, " must be at least 1"));
+  return s;
+}
+
+int sample(const Flags& f) {
+  users::SampleSpec s = spec(f);
+  s.pool_path = f.require("pool");
+  const data::Pool pool = data::loadPool(s.pool_path);
+  const std::string env = f.get("env", pool.env);
+  if (env != pool.env)
+    throw Error(msg("flag --env: '", env, "' but ", s.pool_path, " is a '", pool.env, "' pool"));
+  const users::SampledLabels out = users::sampleUsers(s, pool, config(f, env, noiseFlag(f)));
+  const std::string path = f.require("out");
+  data::saveLabels(path, out.labels, out.truth);
+  const users::ChangeCounts c = users::countChanges(out.labels, out.truth);
+  std::printf("%s: %zu labels (%d users x %d) env %s dist %s noise %d seed %llu, %.1f%% changed\n",
+              path.c_str(), out.labels.size(), s.users, s.labels_per_user, env.c_str(),
+              s.dist.c_str(), out.labels.meta.noise_level, static_cast<unsigned long long>(s.seed),
+              100.0 * c.share());
+  return 0;
+}
+
+int sampleAll(const Flags& f) {
+  const std::string pattern = f.require("pools");
+  const std::string out_dir = f.require("out");
+  const auto envs = splitList(f.get("envs", "hopper,walker2d,halfcheetah,ant"));
+  const auto& dists = users::distNames();
+  ProgressBar bar("users sample-all", envs.size() * dists.size() * 3);
+  for (const auto& env : envs) {
+    users::SampleSpec s = spec(f);
+    s.pool_path = poolPath(pattern, env);
+    const data::Pool pool = data::loadPool(s.pool_path);
+    for (int noise = 0; noise <= 2; ++noise) {
+      const users::UsersConfig cfg = config(f, env, noise);
+      for (const auto& dist : dists) {
+        s.dist = dist;
+        const users::SampledLabels out = users::sampleUsers(s, pool, cfg);
+        data::saveLabels(msg(out_dir, "/", env, "_", dist, "_noise", noise, ".h5"), out.labels,
+                         out.truth);
+        bar.advance();
+      }
+    }
+  }
+  bar.finish();
+  std::printf("wrote %zu label files to %s\n", envs.size() * dists.size() * 3, out_dir.c_str());
+  return 0;
+}
+
+int noiseRates(const Flags& f) {
+  const std::string pattern = f.require("pools");
+  const int seeds = static_cast<int>(f.getInt("seeds", 3));
+  const auto envs = splitList(f.get("envs", "hopper,walker2d,halfcheetah,ant"));
+  users::SampleSpec s = spec(f);
+  std::printf("| env | noise | labels | changed | value changed | skipped | paper |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  for (const auto& env : envs) {
+    const data::Pool pool = data::loadPool(poolPath(pattern, env));
+    for (int noise = 1; noise <= 2; ++noise) {
+      const users::ChangeCounts c = users::poolChangeRates(pool, config(f, env, noise), s, seeds);
+      std::printf("| %s | %d | %lld | %.1f%% | %.1f%% | %.1f%% | %s |\n", env.c_str(), noise,
+                  static_cast<long long>(c.labels), 100.0 * c.share(),
+                  100.0 * c.value_changed / c.labels, 100.0 * c.skipped / c.labels,
+                  noise == 1 ? "~16%" : "~28%");
+    }
+  }
+  std::printf("(%d seeds x %zu distributions x %d users x %d labels per env and level)\n", seeds,
+              users::distNames().size(), s.users, s.labels_per_user);
+  return 0;
+}
+
+int describe(const Flags& f) {
+  const data::Pool pool = data::loadPool(f.require("pool"));
+  const users::DescriptorParams p =
+      users::loadDescriptorParams(configDir(f) + "/descriptors.yaml", pool.env);
+  const Eigen::MatrixXd phi = users::describePool(pool, p);
+  std::fputs(users::formatSpread(users::spreadOf(phi, p.names)).c_str(), stdout);
+  if (f.has("csv")) {
+    std::ofstream csv(f.get("csv", ""));
+    if (!csv) throw Error(msg("flag --csv: cannot write ", f.get("csv", "")));
+    csv << pool.env << "," << p.names[0] << "," << p.names[1] << "," << p.names[2] << "\n";
+    for (Eigen::Index j = 0; j < phi.rows(); ++j)
+      csv << j << "," << phi(j, 0) << "," << phi(j, 1) << "," << phi(j, 2) << "\n";
+  }
+  return 0;
+}
+
+int calibrate(const Flags& f) {
+  const data::Pool pool = data::loadPool(f.require("pool"));
+  const users::DescriptorParams p = users::calibrate(
+      pool, users::loadDescriptorParams(configDir(f) + "/descriptors.yaml", pool.env),
+      f.getDouble("speed-quantile", 50));
+  std::fputs(users::formatCalibration(p).c_str(), stdout);
+  std::fputs(users::formatSpread(users::describeSpread(pool, p)).c_str(), stderr);
+  return 0;
+}
+
+int runUsers(const std::vector<std::string>& args) {
+  if (args.size() < 2 || args[1] == "--help") {
+    std::fputs(kUsage, stderr);
+    return args.size() < 2 ? 2 : 0;
+  }
+  const Flags f(args, 2);
+  const std::string& sub = args[1];
+  if (sub == "sample") return sample(f);
+  if (sub == "sample-all") return sampleAll(f);
+  if (sub == "noise-rates") return noiseRates(f);
+  if (sub == "describe") return describe(f);
+  if (sub == "calibrate") return calibrate(f);
+  std::fprintf(stderr, "prec users: unknown subcommand '%s'\n%s", sub.c_str(), kUsage);
+  return 2;
+}
+
+const bool kRegistered = registerCommand(
+    {"users", "scripted users: sample label files, noise rates, descriptors", &runUsers});
+
+}  // namespace
+}  // namespace prec::cli
