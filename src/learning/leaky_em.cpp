@@ -1,0 +1,192 @@
+#include "learning/leaky_em.h"
+
+#include <cmath>
+#include <limits>
+
+#include "learning/baselines/clustering_method.h"
+#include "nn/rng.h"
+#include "util/error.h"
+
+namespace prec::learning {
+
+LeakyEmConfig leakyEmConfigFrom(const YAML::Node& config) {
+  LeakyEmConfig c;
+  c.nu = configOr(config, "em", "nu", c.nu);
+  c.init_epochs = configOr(config, "em", "init_epochs", c.init_epochs);
+  c.iterations = configOr(config, "em", "iterations", c.iterations);
+  c.epochs_per_iteration = configOr(config, "em", "epochs_per_iteration", c.epochs_per_iteration);
+  c.seed = configOr<std::uint64_t>(config, "em", "seed", c.seed);
+  c.init = configOr<std::string>(config, "em", "init", c.init);
+  const std::string empty = configOr<std::string>(config, "em", "empty_clusters", "reassign");
+  if (empty == "keep")
+    c.empty = EmptyClusters::kKeep;
+  else if (empty == "reassign")
+    c.empty = EmptyClusters::kReassign;
+  else
+    throw Error(msg("em.empty_clusters: '", empty, "' is not one of keep, reassign"));
+  if (!(c.nu >= 0 && c.nu < 1)) throw Error(msg("em.nu: ", c.nu, " is not in [0, 1)"));
+  if (c.init == "PREC") throw Error("em.init: 'PREC' cannot initialise itself");
+  return c;
+}
+
+Eigen::VectorXd uniformLogPrior(int k) {
+  return Eigen::VectorXd::Constant(k, -std::log(static_cast<double>(k)));
+}
+
+Eigen::MatrixXd responsibilities(const Eigen::MatrixXd& log_lik, const Eigen::VectorXd& log_rho) {
+  Eigen::MatrixXd gamma(log_lik.rows(), log_lik.cols());
+  for (Eigen::Index i = 0; i < log_lik.rows(); ++i) {
+    const Eigen::RowVectorXd f = log_lik.row(i) + log_rho.transpose();
+    const double top = f.maxCoeff();
+    const double lse = top + std::log((f.array() - top).exp().sum());
+    gamma.row(i) = (f.array() - lse).exp();
+  }
+  return gamma;
+}
+
+std::vector<int> hardAssignment(const Eigen::MatrixXd& log_lik, const Eigen::VectorXd& log_rho) {
+  std::vector<int> z(log_lik.rows());
+  for (Eigen::Index i = 0; i < log_lik.rows(); ++i)
+    (log_lik.row(i) + log_rho.transpose()).maxCoeff(&z[i]);
+  return z;
+}
+
+Eigen::MatrixXd leakyWeights(const std::vector<int>& z, int k, double nu) {
+  Eigen::MatrixXd omega = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(z.size()), k, nu);
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    if (z[i] < 0 || z[i] >= k)
+      throw Error(msg("assignment of user ", i, ": cluster ", z[i], " is not in [0, ", k, ")"));
+    omega(static_cast<Eigen::Index>(i), z[i]) = 1.0;
+  }
+  return omega;
+}
+
+double leakyElbo(const std::vector<int>& z, const Eigen::MatrixXd& log_lik,
+                 const Eigen::VectorXd& log_rho, double nu) {
+  const int k = static_cast<int>(log_lik.cols());
+  const double c_nu = 1.0 + nu * (k - 1);
+  const double q_on = 1.0 / c_nu, q_off = nu / c_nu;
+  // H(q_i) is the same for every user: -q_on log q_on - (K-1) q_off log q_off.
+  double entropy = -q_on * std::log(q_on);
+  if (q_off > 0) entropy -= (k - 1) * q_off * std::log(q_off);
+  double f = 0.0;
+  for (Eigen::Index i = 0; i < log_lik.rows(); ++i) {
+    const Eigen::RowVectorXd fi = log_lik.row(i) + log_rho.transpose();
+    f += q_off * (fi.sum() - fi(z[i])) + q_on * fi(z[i]) + entropy;
+  }
+  return f;
+}
+
+int countNonEmpty(const std::vector<int>& z, int k) {
+  std::vector<int> size(k, 0);
+  for (int c : z) ++size[c];
+  int n = 0;
+  for (int s : size) n += s > 0;
+  return n;
+}
+
+int reassignEmptyClusters(std::vector<int>& z, const Eigen::MatrixXd& log_lik,
+                          const std::vector<int>& labels_per_user, int k) {
+  std::vector<int> size(k, 0);
+  for (int c : z) ++size[c];
+  int moved = 0;
+  for (int c = 0; c < k; ++c) {
+    if (size[c] > 0) continue;
+    int worst = -1;
+    double worst_fit = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      if (size[z[i]] < 2) continue;
+      const double fit =
+          log_lik(static_cast<Eigen::Index>(i), z[i]) / std::max(1, labels_per_user[i]);
+      if (fit < worst_fit) {
+        worst_fit = fit;
+        worst = static_cast<int>(i);
+      }
+    }
+    if (worst < 0) break;  // fewer users than clusters: nothing left to move
+    --size[z[worst]];
+    z[worst] = c;
+    ++size[c];
+    ++moved;
+  }
+  return moved;
+}
+
+template <typename S>
+double leakyMStep(const LabelledSegments& data, RewardHeadsT<S>& heads, const std::vector<int>& z,
+                  double nu, int epochs, std::uint64_t seed) {
+  const Eigen::MatrixXd omega = leakyWeights(z, heads.numClusters(), nu);
+  double loss = 0.0;
+  for (int e = 0; e < epochs; ++e) loss = heads.trainEpoch(data, omega, nn::deriveSeed(seed, e));
+  return loss;
+}
+
+template <typename S>
+LeakyEmResult runLeakyEm(const LabelledSegments& data, RewardHeadsT<S>& heads, std::vector<int> z,
+                         const LeakyEmConfig& config,
+                         const std::function<void(const ElboRecord&)>& on_record) {
+  validate(data);
+  const int k = heads.numClusters();
+  if (static_cast<int>(z.size()) != data.num_users)
+    throw Error(
+        msg("leaky EM: initial assignment has ", z.size(), " users, data has ", data.num_users));
+  const Eigen::VectorXd log_rho = uniformLogPrior(k);
+  std::vector<int> labels_per_user(data.num_users, 0);
+  for (int m = 0; m < data.numLabels(); ++m) labels_per_user[data.user[m]] += data.weight[m] > 0;
+
+  LeakyEmResult out;
+  auto record = [&](int it, const char* phase, int moved, double loss) {
+    out.log_lik = heads.userLogLikelihood(data);
+    ElboRecord r{it,    phase, leakyElbo(z, out.log_lik, log_rho, config.nu), countNonEmpty(z, k),
+                 moved, loss};
+    out.elbo_log.push_back(r);
+    if (on_record) on_record(r);
+  };
+  record(0, "init-z", 0, 0.0);
+  double loss =
+      leakyMStep(data, heads, z, config.nu, config.init_epochs, nn::deriveSeed(config.seed, 1000));
+  record(0, "init-M", 0, loss);
+  for (int it = 1; it <= config.iterations; ++it) {
+    z = hardAssignment(out.log_lik, log_rho);  // E-step on the heads just trained
+    int moved = 0;
+    if (config.empty == EmptyClusters::kReassign)
+      moved = reassignEmptyClusters(z, out.log_lik, labels_per_user, k);
+    record(it, "E", moved, 0.0);
+    loss = leakyMStep(data, heads, z, config.nu, config.epochs_per_iteration,
+                      nn::deriveSeed(config.seed, 1000 + it));
+    record(it, "M", 0, loss);
+  }
+  z = hardAssignment(out.log_lik, log_rho);
+  record(config.iterations, "final-E", 0, 0.0);
+  out.z = z;
+  out.gamma = responsibilities(out.log_lik, log_rho);
+  return out;
+}
+
+template <typename S>
+UserAssignment assignNewUser(RewardHeadsT<S>& heads, const LabelledSegments& data) {
+  if (data.num_users != 1)
+    throw Error(msg("new-user assignment: data holds ", data.num_users, " users, expected 1"));
+  validate(data);
+  const int k = heads.numClusters();
+  const Eigen::VectorXd log_rho = uniformLogPrior(k);
+  const Eigen::MatrixXd log_lik = heads.userLogLikelihood(data);
+  UserAssignment a;
+  a.log_lik = log_lik.row(0).transpose();
+  a.gamma = responsibilities(log_lik, log_rho).row(0).transpose();
+  a.cluster = hardAssignment(log_lik, log_rho)[0];
+  return a;
+}
+
+#define PREC_LEAKY_EM_INSTANTIATE(S)                                                   \
+  template double leakyMStep<S>(const LabelledSegments&, RewardHeadsT<S>&,             \
+                                const std::vector<int>&, double, int, std::uint64_t);  \
+  template LeakyEmResult runLeakyEm<S>(const LabelledSegments&, RewardHeadsT<S>&,      \
+                                       std::vector<int>, const LeakyEmConfig&,         \
+                                       const std::function<void(const ElboRecord&)>&); \
+  template UserAssignment assignNewUser<S>(RewardHeadsT<S>&, const LabelledSegments&);
+PREC_LEAKY_EM_INSTANTIATE(float)
+PREC_LEAKY_EM_INSTANTIATE(double)
+#undef PREC_LEAKY_EM_INSTANTIATE
+
+}  // namespace prec::learning

@@ -1,0 +1,167 @@
+#include "learning/reward_heads.h"
+
+#include <algorithm>
+#include <numeric>
+#include <random>
+
+#include "learning/baselines/clustering_method.h"
+#include "nn/losses.h"
+#include "nn/rng.h"
+#include "util/error.h"
+
+namespace prec::learning {
+
+RewardHeadConfig rewardHeadConfigFrom(const YAML::Node& config) {
+  RewardHeadConfig c;
+  c.ensemble = configOr(config, "reward_heads", "ensemble", c.ensemble);
+  c.hidden = configOr(config, "reward_heads", "hidden", c.hidden);
+  c.dropout = configOr(config, "reward_heads", "dropout", c.dropout);
+  c.lr = configOr(config, "reward_heads", "lr", c.lr);
+  c.weight_decay = configOr(config, "reward_heads", "weight_decay", c.weight_decay);
+  c.batch = configOr(config, "reward_heads", "batch", c.batch);
+  if (c.ensemble < 1) throw Error(msg("reward_heads.ensemble: ", c.ensemble, " is not >= 1"));
+  if (c.dropout < 0 || c.dropout >= 1)
+    throw Error(msg("reward_heads.dropout: ", c.dropout, " is not in [0, 1)"));
+  return c;
+}
+
+template <typename S>
+RewardHeadsT<S>::RewardHeadsT(const RewardHeadConfig& config, int feature_dim, int clusters,
+                              std::uint64_t seed)
+    : config_(config) {
+  if (clusters < 1) throw Error(msg("reward heads: clusters ", clusters, " is not >= 1"));
+  nn::MlpConfig mlp;
+  mlp.sizes.push_back(feature_dim);
+  for (int h : config.hidden) mlp.sizes.push_back(h);
+  mlp.sizes.push_back(1);
+  mlp.dropout = config.dropout;
+  nn::AdamWConfig adam;
+  adam.lr = config.lr;
+  adam.weightDecay = config.weight_decay;
+  for (int k = 0; k < clusters; ++k) {
+    heads_.emplace_back(mlp, config.ensemble, nn::deriveSeed(seed, k));
+    for (int e = 0; e < config.ensemble; ++e)
+      optimizers_.emplace_back(adam, heads_.back().member(e).numParams());
+  }
+}
+
+template <typename S>
+void RewardHeadsT<S>::gather(const LabelledSegments& data, const int* segments, int count) {
+  const int t = data.segment_length;
+  x_.resize(data.featureDim(), static_cast<nn::Index>(count) * t);
+  for (int j = 0; j < count; ++j)
+    x_.middleCols(static_cast<nn::Index>(j) * t, t) =
+        data.features.middleCols(static_cast<nn::Index>(segments[j]) * t, t).template cast<S>();
+}
+
+template <typename S>
+double RewardHeadsT<S>::trainEpoch(const LabelledSegments& data, const Eigen::MatrixXd& omega,
+                                   std::uint64_t seed) {
+  const int k_count = numClusters(), e_count = config_.ensemble, t = data.segment_length;
+  if (omega.rows() != data.num_users || omega.cols() != k_count)
+    throw Error(msg("M-step: omega is ", omega.rows(), " x ", omega.cols(), ", expected ",
+                    data.num_users, " x ", k_count));
+  std::vector<int> order;
+  for (int m = 0; m < data.numLabels(); ++m)
+    if (data.weight[m] > 0) order.push_back(m);
+  if (order.empty()) return 0.0;
+  std::mt19937_64 rng(seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  const int n = static_cast<int>(order.size());
+  const int batch = config_.batch > 0 ? std::min(config_.batch, n) : n;
+  double loss_sum = 0.0;
+  int batches = 0;
+  for (int start = 0; start < n; start += batch) {
+    const int b = std::min(batch, n - start);
+    batchSegments_.resize(b);
+    y_.resize(b);
+    w_.resize(b);
+    for (int j = 0; j < b; ++j) {
+      const int m = order[start + j];
+      batchSegments_[j] = data.segment[m];
+      y_[j] = static_cast<S>(data.value[m]);
+    }
+    gather(data, batchSegments_.data(), b);
+    score_.resize(1, b);
+    dScore_.resize(1, b);
+    dStep_.resize(1, static_cast<nn::Index>(b) * t);
+    for (int k = 0; k < k_count; ++k) {
+      for (int j = 0; j < b; ++j) {
+        const int m = order[start + j];
+        w_[j] = static_cast<S>(data.weight[m] * omega(data.user[m], k));
+      }
+      for (int e = 0; e < e_count; ++e) {
+        nn::MlpT<S>& net = heads_[k].member(e);
+        const auto logits = net.forward(x_, true);
+        nn::segmentMeanForward<S>(logits, t, score_);
+        loss_sum += nn::bceWithLogits<S>(score_, y_, w_, dScore_);
+        nn::segmentMeanBackward<S>(dScore_, t, dStep_);
+        net.backward(dStep_);
+        optimizers_[k * e_count + e].step(net);
+      }
+    }
+    ++batches;
+  }
+  return loss_sum / (static_cast<double>(batches) * k_count * e_count);
+}
+
+template <typename S>
+Eigen::MatrixXd RewardHeadsT<S>::segmentScores(const LabelledSegments& data) {
+  const int s_count = data.numSegments(), t = data.segment_length, e_count = config_.ensemble;
+  const int chunk = std::max(1, config_.batch > 0 ? config_.batch : 256);
+  Eigen::MatrixXd out(numClusters() * e_count, s_count);
+  std::vector<int> segs;
+  for (int start = 0; start < s_count; start += chunk) {
+    const int b = std::min(chunk, s_count - start);
+    segs.resize(b);
+    std::iota(segs.begin(), segs.end(), start);
+    gather(data, segs.data(), b);
+    score_.resize(1, b);
+    for (int k = 0; k < numClusters(); ++k)
+      for (int e = 0; e < e_count; ++e) {
+        nn::segmentMeanForward<S>(heads_[k].member(e).forward(x_, false), t, score_);
+        out.block(k * e_count + e, start, 1, b) = score_.template cast<double>();
+      }
+  }
+  return out;
+}
+
+template <typename S>
+Eigen::MatrixXd RewardHeadsT<S>::userLogLikelihood(const LabelledSegments& data) {
+  const Eigen::MatrixXd scores = segmentScores(data);
+  const int e_count = config_.ensemble;
+  Eigen::MatrixXd log_lik = Eigen::MatrixXd::Zero(data.num_users, numClusters());
+  for (int m = 0; m < data.numLabels(); ++m) {
+    if (data.weight[m] <= 0) continue;
+    for (int k = 0; k < numClusters(); ++k) {
+      double sum = 0.0;
+      for (int e = 0; e < e_count; ++e)
+        sum +=
+            nn::bceLogLikelihood<double>(scores(k * e_count + e, data.segment[m]), data.value[m]);
+      log_lik(data.user[m], k) += data.weight[m] * sum / e_count;
+    }
+  }
+  return log_lik;
+}
+
+template <typename S>
+nn::MatrixT<S> RewardHeadsT<S>::stepRewards(int k, const nn::ConstRefT<S>& features) {
+  if (k < 0 || k >= numClusters())
+    throw Error(msg("reward heads: cluster ", k, " is not in [0, ", numClusters(), ")"));
+  return heads_[k].forward(features, false);
+}
+
+template <typename S>
+double RewardHeadsT<S>::trainFlopsPerStep() const {
+  // Forward W X (2 MACs-worth of FLOPs), backward dW = dY X^T and dX = W^T dY, except the
+  // first layer's dX, which the M-step never asks for. Bias/ReLU passes are not counted.
+  const nn::MlpT<S>& net = heads_.front().member(0);
+  const double macs = static_cast<double>(net.macsPerSample());
+  const double first = static_cast<double>(net.config().sizes[0]) * net.config().sizes[1];
+  return 2.0 * (3.0 * macs - first);
+}
+
+template class RewardHeadsT<float>;
+template class RewardHeadsT<double>;
+
+}  // namespace prec::learning

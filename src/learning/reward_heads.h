@@ -1,0 +1,75 @@
+#pragma once
+// The per-cluster reward heads of PREC: for each of K clusters an ensemble of E MLPs
+// (feature_dim -> 128 -> 128 -> 1, ReLU, dropout 0.1) on the frozen SPR features. The
+// segment score R_ke(tau) is the mean over the segment of member e's per-step logits.
+// Each member is trained on its own weighted BCE against y in {0, 0.5, 1}:
+//   loss = sum_m weight_m * omega_{user(m), k} * BCE(sigmoid(R_ke(tau_m)), y_m)
+// with AdamW. The label log-likelihood of a user under cluster k is the member mean
+//   log L_ik = (1/E) sum_e sum_m weight_m (y_m R - softplus(R)),
+// so training each member on its own loss ascends exactly the objective the E-step and the
+// leaky ELBO use (see leaky_em.h). Templated on the scalar so tests can run in double.
+#include <cstdint>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+#include <Eigen/Core>
+
+#include "learning/labelled_segments.h"
+#include "nn/adamw.h"
+#include "nn/ensemble.h"
+
+namespace prec::learning {
+
+struct RewardHeadConfig {
+  int ensemble = 3;
+  std::vector<int> hidden = {128, 128};
+  double dropout = 0.1;
+  double lr = 3e-4;
+  double weight_decay = 1e-5;
+  int batch = 256;  // segments (labels) per minibatch; <= 0 means full batch
+};
+// Reads the reward_heads: section (paper.yaml keys); absent keys keep the defaults above.
+RewardHeadConfig rewardHeadConfigFrom(const YAML::Node& config);
+
+template <typename S>
+class RewardHeadsT {
+ public:
+  RewardHeadsT() = default;
+  RewardHeadsT(const RewardHeadConfig& config, int feature_dim, int clusters, std::uint64_t seed);
+
+  int numClusters() const { return static_cast<int>(heads_.size()); }
+  int ensembleSize() const { return config_.ensemble; }
+  const RewardHeadConfig& config() const { return config_; }
+  nn::EnsembleT<S>& head(int k) { return heads_[k]; }
+  const nn::EnsembleT<S>& head(int k) const { return heads_[k]; }
+
+  // One epoch of the weighted M-step for every cluster: the labels (weight > 0) are shuffled
+  // with `seed` and cut into minibatches; label m counts for cluster k with weight
+  // weight_m * omega(user_m, k). omega is N x K. Returns the mean training loss.
+  double trainEpoch(const LabelledSegments& data, const Eigen::MatrixXd& omega, std::uint64_t seed);
+
+  // Dropout-free segment scores: (K * E) x S, row k*E + e.
+  Eigen::MatrixXd segmentScores(const LabelledSegments& data);
+  // N x K matrix of log L_ik (member mean, dropout-free); a user with no label has 0.
+  Eigen::MatrixXd userLogLikelihood(const LabelledSegments& data);
+
+  // Per-step reward of cluster k (the ensemble's mean logit), 1 x n, for relabelling.
+  nn::MatrixT<S> stepRewards(int k, const nn::ConstRefT<S>& features);
+
+  // FLOPs of forward + backward per labelled transition and per head member (for the bench).
+  double trainFlopsPerStep() const;
+
+ private:
+  void gather(const LabelledSegments& data, const int* segments, int count);
+  RewardHeadConfig config_;
+  std::vector<nn::EnsembleT<S>> heads_;
+  std::vector<nn::AdamWT<S>> optimizers_;  // one per (cluster, member): index k*E + e
+  // Workspaces reused across minibatches (no allocation after the first batch).
+  nn::MatrixT<S> x_, dStep_, score_, dScore_;
+  nn::VectorT<S> y_, w_;
+  std::vector<int> batchSegments_;
+};
+
+using RewardHeads = RewardHeadsT<float>;
+
+}  // namespace prec::learning

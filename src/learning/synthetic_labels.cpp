@@ -1,0 +1,59 @@
+#include "learning/synthetic_labels.h"
+
+#include <cmath>
+#include <random>
+
+#include "util/error.h"
+
+namespace prec::learning {
+
+SyntheticSet makeSyntheticSet(const SyntheticSpec& spec) {
+  if (spec.feature_dim < 3) throw Error(msg("synthetic: feature_dim ", spec.feature_dim, " < 3"));
+  const double weights[3][3] = {{0.8, 0.1, 0.1}, {0.1, 0.8, 0.1}, {0.1, 0.1, 0.8}};
+  std::mt19937_64 rng(spec.seed);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  SyntheticSet out;
+  LabelledSegments& d = out.data;
+  d.num_users = spec.users;
+  d.segment_length = spec.segment_length;
+  d.features.resize(spec.feature_dim,
+                    static_cast<Eigen::Index>(spec.segments) * spec.segment_length);
+  out.phi.resize(spec.segments, 3);
+  for (int s = 0; s < spec.segments; ++s) {
+    Eigen::VectorXf mu(spec.feature_dim);
+    for (int c = 0; c < spec.feature_dim; ++c) mu[c] = normal(rng);
+    for (int c = 0; c < 3; ++c) out.phi(s, c) = 1.0 / (1.0 + std::exp(-mu[c]));
+    for (int t = 0; t < spec.segment_length; ++t)
+      for (int c = 0; c < spec.feature_dim; ++c)
+        d.features(c, static_cast<Eigen::Index>(s) * spec.segment_length + t) =
+            mu[c] + static_cast<float>(spec.noise_scale) * normal(rng);
+  }
+  out.w.resize(spec.users, 3);
+  std::uniform_int_distribution<int> pick(0, spec.segments - 1);
+  for (int u = 0; u < spec.users; ++u) {
+    const int g = u % spec.groups;
+    out.group.push_back(g);
+    for (int c = 0; c < 3; ++c) out.w(u, c) = weights[g % 3][c];
+    for (int m = 0; m < spec.labels_per_user; ++m) {
+      const int s = pick(rng);
+      d.user.push_back(u);
+      d.segment.push_back(s);
+      d.value.push_back(out.w.row(u).dot(out.phi.row(s)) > 0.5 ? 1.0f : 0.0f);
+      d.weight.push_back(1.0f);
+    }
+  }
+  return out;
+}
+
+double randIndex(const std::vector<int>& a, const std::vector<int>& b) {
+  if (a.size() != b.size()) throw Error(msg("rand index: ", a.size(), " vs ", b.size()));
+  double agree = 0, pairs = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = i + 1; j < a.size(); ++j) {
+      agree += (a[i] == a[j]) == (b[i] == b[j]);
+      pairs += 1;
+    }
+  return pairs > 0 ? agree / pairs : 1.0;
+}
+
+}  // namespace prec::learning
