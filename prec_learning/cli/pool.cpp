@@ -1,0 +1,132 @@
+// `prec pool ...`: trajectory pools (src/data/pool*, src/world/pool_generate). Thin: parsing
+// and printing only.
+//   generate   run the random/medium/expert behaviours on a robot into a pool file
+//   import     convert a D4RL or Minari HDF5 file into a pool file
+//   describe   size, tier and return statistics, and the descriptor-spread check
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+
+#include "command.h"
+#include "data/pool.h"
+#include "data/pool_import.h"
+#include "users/descriptors.h"
+#include "users/spread.h"
+#include "util/error.h"
+#include "util/progress.h"
+#include "world/pool_generate.h"
+
+namespace prec::cli {
+namespace {
+
+const char* kUsage =
+    "usage: prec pool generate --env E --transitions N --out FILE [--mix 1:2:2] [--seed 0]\n"
+    "                          [--threads 2] [--segment-length 50] [--config config/pools.yaml]\n"
+    "                          [--gzip 4] [--quiet]\n"
+    "       prec pool import --format d4rl|minari FILE --out FILE [--env E]\n"
+    "                          [--tier random|medium|expert|unknown] [--segment-length 50]\n"
+    "       prec pool describe FILE [--no-spread]\n";
+
+int generate(const Flags& f) {
+  world::GenerateOptions o;
+  o.env = f.require("env");
+  const long long n = f.getInt("transitions", 100000);
+  if (n <= 0) throw Error(msg("flag --transitions: value ", n, " is not positive"));
+  o.transitions = static_cast<std::size_t>(n);
+  o.mix = world::parseMix(f.get("mix", "1:2:2"));
+  o.seed = static_cast<std::uint64_t>(f.getInt("seed", 0));
+  o.threads = static_cast<int>(f.getInt("threads", 2));
+  o.segment_length = static_cast<int>(f.getInt("segment-length", 50));
+  o.config_path = f.get("config", "");
+  const std::string out = f.require("out");
+  const auto start = std::chrono::steady_clock::now();
+  ProgressBar bar(msg("pool ", o.env), o.transitions, !f.has("quiet"));
+  data::Pool pool = world::generatePool(o, [&](std::size_t done) { bar.set(done); });
+  bar.finish();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  data::savePool(pool, out, static_cast<int>(f.getInt("gzip", 4)));
+  std::printf("wrote %s: %zu transitions, %zu episodes, %zu segments in %.1f s (%.1f min/100k)\n",
+              out.c_str(), pool.size(), pool.episodes.size(), pool.segment_starts.size(), seconds,
+              seconds / 60.0 * 1e5 / static_cast<double>(pool.size()));
+  return 0;
+}
+
+int import(const Flags& f) {
+  if (f.positional().size() != 1)
+    throw Error(msg("pool import: expected one input FILE, got ", f.positional().size()));
+  data::ImportOptions o;
+  o.env = f.get("env", "");
+  o.tier = data::parseTier(f.get("tier", "unknown"));
+  o.segment_length = static_cast<int>(f.getInt("segment-length", 50));
+  data::Pool pool = data::importPool(f.require("format"), f.positional()[0], o);
+  const std::string out = f.require("out");
+  data::savePool(pool, out);
+  std::printf("wrote %s: %s, %zu transitions, %zu episodes, %zu segments\n", out.c_str(),
+              pool.env.c_str(), pool.size(), pool.episodes.size(), pool.segment_starts.size());
+  return 0;
+}
+
+int describe(const Flags& f) {
+  if (f.positional().size() != 1)
+    throw Error(msg("pool describe: expected one FILE, got ", f.positional().size()));
+  const std::string path = f.positional()[0];
+  data::Pool pool = data::loadPool(path);
+  std::printf("%s: env %s, %zu transitions, %zu episodes, %zu segments of %d\n", path.c_str(),
+              pool.env.c_str(), pool.size(), pool.episodes.size(), pool.segment_starts.size(),
+              pool.segment_length);
+  std::printf("seed %llu, code %s\n", static_cast<unsigned long long>(pool.seed),
+              pool.code_version.c_str());
+  struct TierStats {
+    std::size_t episodes = 0, transitions = 0, falls = 0;
+    double sum = 0, min = 1e300, max = -1e300;
+  };
+  std::map<int, TierStats> tiers;
+  for (const auto& e : pool.episodes) {
+    TierStats& t = tiers[static_cast<int>(e.tier)];
+    ++t.episodes;
+    t.transitions += e.length;
+    t.falls += pool.terminals[e.start + e.length - 1] != 0;
+    t.sum += e.ret;
+    t.min = std::min(t.min, e.ret);
+    t.max = std::max(t.max, e.ret);
+  }
+  std::printf("%-8s %8s %11s %6s %10s %10s %10s %8s\n", "tier", "episodes", "transitions", "falls",
+              "ret mean", "ret min", "ret max", "d4rl");
+  for (const auto& [tier, t] : tiers) {
+    const double mean = t.sum / static_cast<double>(t.episodes);
+    std::printf("%-8s %8zu %11zu %6zu %10.1f %10.1f %10.1f %8.1f\n",
+                data::tierName(static_cast<data::Tier>(tier)), t.episodes, t.transitions, t.falls,
+                mean, t.min, t.max, world::d4rlScore(pool.env, mean));
+  }
+  std::printf(
+      "(returns of episodes cut at the tier's budget are partial; d4rl = normalised "
+      "score of the mean return)\n");
+  if (f.has("no-spread")) return 0;
+  users::DescriptorParams params =
+      users::loadDescriptorParams(users::defaultDescriptorConfig(), pool.env);
+  users::SpreadStats spread = users::describeSpread(pool, params);
+  std::printf("%s", users::formatSpread(spread).c_str());
+  return 0;  // the verdict is printed; a failing spread is a finding, not a usage error
+}
+
+int runPool(const std::vector<std::string>& args) {
+  if (args.size() < 2) {
+    std::fprintf(stderr, "%s", kUsage);
+    return 2;
+  }
+  const std::string sub = args[1];
+  Flags f(args, 2);
+  if (sub == "generate") return generate(f);
+  if (sub == "import") return import(f);
+  if (sub == "describe") return describe(f);
+  std::fprintf(stderr, "prec pool: unknown subcommand '%s'\n%s", sub.c_str(), kUsage);
+  return 2;
+}
+
+const bool kRegistered =
+    registerCommand({"pool", "generate, import or describe trajectory pools", &runPool});
+
+}  // namespace
+}  // namespace prec::cli
