@@ -8,14 +8,14 @@ hopper:
   weights: {vel: 1.0, lateral: 0.0, height: 20.0, upright: 10.0, ctrl: 0.01, smooth: 0.02, fall_penalty: 50.0}
   target_height: 1.1
   medium:
-    planner: {horizon: 60, knots: 5, samples: 12, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
+    planner: {horizon: 50, knots: 5, samples: 8, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
     speed: [0.4, 1.0]
     lean: [-0.05, 0.05]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]
     action_noise: 0.1
   expert:
-    planner: {horizon: 70, knots: 5, samples: 24, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
+    planner: {horizon: 60, knots: 5, samples: 16, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
     speed: [1.2, 2.0]
     lean: [-0.05, 0.05]
     ctrl_scale: [0.3, 3.0]
@@ -25,14 +25,14 @@ walker2d:
   weights: {vel: 1.0, lateral: 0.0, height: 20.0, upright: 5.0, ctrl: 0.01, smooth: 0.02, fall_penalty: 50.0}
   target_height: 1.1
   medium:
-    planner: {horizon: 60, knots: 5, samples: 12, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
+    planner: {horizon: 40, knots: 4, samples: 8, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
     speed: [0.4, 1.0]
     lean: [-0.2, 0.2]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]
     action_noise: 0.1
   expert:
-    planner: {horizon: 70, knots: 5, samples: 24, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
+    planner: {horizon: 50, knots: 5, samples: 16, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
     speed: [1.2, 2.5]
     lean: [-0.2, 0.2]
     ctrl_scale: [0.3, 3.0]
@@ -42,14 +42,14 @@ halfcheetah:
   weights: {vel: 1.0, lateral: 0.0, height: 0.0, upright: 2.0, ctrl: 0.05, smooth: 0.02, fall_penalty: 0.0}
   target_height: 0.0
   medium:
-    planner: {horizon: 16, knots: 4, samples: 12, noise: 0.5, temperature: 0.0, substeps: 3, euler: 1}
+    planner: {horizon: 12, knots: 4, samples: 8, noise: 1.0, temperature: 0.0, substeps: 3, euler: 1}
     speed: [2.0, 5.0]
     lean: [-0.1, 0.1]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]
     action_noise: 0.1
   expert:
-    planner: {horizon: 20, knots: 4, samples: 24, noise: 0.5, temperature: 0.0, substeps: 3, euler: 1}
+    planner: {horizon: 16, knots: 4, samples: 16, noise: 1.0, temperature: 0.0, substeps: 3, euler: 1}
     speed: [6.0, 10.0]
     lean: [-0.1, 0.1]
     ctrl_scale: [0.3, 3.0]
@@ -59,14 +59,14 @@ ant:
   weights: {vel: 1.0, lateral: 0.5, height: 5.0, upright: 5.0, ctrl: 0.2, smooth: 0.05, fall_penalty: 50.0}
   target_height: 0.5
   medium:
-    planner: {horizon: 16, knots: 4, samples: 12, noise: 0.5, temperature: 0.0, substeps: 2, euler: 1}
+    planner: {horizon: 12, knots: 4, samples: 8, noise: 0.8, temperature: 0.0, substeps: 2, euler: 1}
     speed: [0.3, 0.8]
     lean: [0.0, 0.0]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]
     action_noise: 0.1
   expert:
-    planner: {horizon: 20, knots: 4, samples: 24, noise: 0.5, temperature: 0.0, substeps: 2, euler: 1}
+    planner: {horizon: 16, knots: 4, samples: 16, noise: 0.8, temperature: 0.0, substeps: 2, euler: 1}
     speed: [1.0, 2.0]
     lean: [0.0, 0.0]
     ctrl_scale: [0.3, 3.0]
