@@ -1,0 +1,63 @@
+#include "nn/adamw.h"
+
+#include <cmath>
+
+#include "util/error.h"
+
+namespace prec::nn {
+
+template <typename S>
+AdamWT<S>::AdamWT(const AdamWConfig& config, Index numParams)
+    : config_(config), m_(VectorT<S>::Zero(numParams)), v_(VectorT<S>::Zero(numParams)) {}
+
+template <typename S>
+void AdamWT<S>::update(VecRefT<S> theta, const ConstVecRefT<S>& grad, Index offset) {
+  const Index n = theta.size();
+  if (grad.size() != n || offset + n > m_.size())
+    throw Error(msg("adamw: ", n, " parameters / ", grad.size(), " gradients at offset ", offset,
+                    " do not fit the optimiser state of ", m_.size()));
+  const S b1 = S(config_.beta1), b2 = S(config_.beta2);
+  const S decay = S(1.0 - config_.lr * config_.weightDecay);
+  const S stepSize = S(config_.lr / c1_);
+  const S invC2 = S(1.0 / c2_), eps = S(config_.eps);
+  S* p = theta.data();
+  const S* g = grad.data();
+  S* m = m_.data() + offset;
+  S* v = v_.data() + offset;
+  for (Index i = 0; i < n; ++i) {
+    m[i] = b1 * m[i] + (S(1) - b1) * g[i];
+    v[i] = b2 * v[i] + (S(1) - b2) * g[i] * g[i];
+    p[i] = p[i] * decay - stepSize * m[i] / (std::sqrt(v[i] * invC2) + eps);
+  }
+}
+
+template <typename S>
+void AdamWT<S>::step(VecRefT<S> theta, const ConstVecRefT<S>& grad) {
+  if (theta.size() != m_.size())
+    throw Error(msg("adamw: stepped ", theta.size(), " parameters, the state holds ", m_.size()));
+  ++t_;
+  c1_ = 1.0 - std::pow(config_.beta1, double(t_));
+  c2_ = 1.0 - std::pow(config_.beta2, double(t_));
+  update(theta, grad, 0);
+}
+
+template <typename S>
+void AdamWT<S>::step(EnsembleT<S>& ensemble) {
+  if (ensemble.numParams() != m_.size())
+    throw Error(msg("adamw: ensemble has ", ensemble.numParams(), " parameters, the state holds ",
+                    m_.size()));
+  ++t_;
+  c1_ = 1.0 - std::pow(config_.beta1, double(t_));
+  c2_ = 1.0 - std::pow(config_.beta2, double(t_));
+  Index offset = 0;
+  for (int k = 0; k < ensemble.size(); ++k) {
+    auto& net = ensemble.member(k);
+    update(net.params(), net.grads(), offset);
+    offset += net.numParams();
+  }
+}
+
+template class AdamWT<float>;
+template class AdamWT<double>;
+
+}  // namespace prec::nn

@@ -1,0 +1,199 @@
+#include "nn/mlp.h"
+
+#include <random>
+
+#include "nn/init.h"
+#include "nn/layers.h"
+#include "util/error.h"
+
+namespace prec::nn {
+
+namespace {
+void validate(const MlpConfig& c) {
+  if (c.sizes.size() < 2)
+    throw Error(msg("mlp sizes: need at least {in, out}, got ", c.sizes.size(), " entries"));
+  for (std::size_t i = 0; i < c.sizes.size(); ++i)
+    if (c.sizes[i] <= 0) throw Error(msg("mlp sizes[", i, "]: value ", c.sizes[i], " is not > 0"));
+  if (!(c.dropout >= 0.0 && c.dropout < 1.0))
+    throw Error(msg("mlp dropout: value ", c.dropout, " is not in [0, 1)"));
+}
+}  // namespace
+
+template <typename S>
+void MlpT<S>::layout() {
+  validate(config_);
+  offsets_.clear();
+  Index total = 0;
+  for (int l = 0; l < numLayers(); ++l) {
+    offsets_.push_back(total);
+    total += Index(config_.sizes[l + 1]) * (config_.sizes[l] + 1);
+  }
+  params_ = VectorT<S>::Zero(total);
+  grads_ = VectorT<S>::Zero(total);
+  acts_.assign(numLayers(), MatrixT<S>());
+  deltas_.assign(numLayers(), MatrixT<S>());
+  capacity_ = 0;
+  deltaInput_ = false;
+}
+
+template <typename S>
+MlpT<S>::MlpT(const MlpConfig& config, std::uint64_t seed) : config_(config) {
+  layout();
+  std::mt19937_64 rng(seed);
+  for (int l = 0; l < numLayers(); ++l)
+    orthogonalInit<S>(weight(l), l + 1 < numLayers() ? config_.hiddenGain : config_.outputGain,
+                      rng);
+  dropoutRng_.seed(deriveSeed(seed, 0xD0));
+}
+
+template <typename S>
+Index MlpT<S>::macsPerSample() const {
+  Index macs = 0;
+  for (int l = 0; l < numLayers(); ++l) macs += Index(config_.sizes[l]) * config_.sizes[l + 1];
+  return macs;
+}
+
+template <typename S>
+Eigen::Map<MatrixT<S>> MlpT<S>::weight(int l) {
+  return {params_.data() + offsets_[l], config_.sizes[l + 1], config_.sizes[l]};
+}
+template <typename S>
+Eigen::Map<VectorT<S>> MlpT<S>::bias(int l) {
+  return {params_.data() + offsets_[l] + Index(config_.sizes[l + 1]) * config_.sizes[l],
+          config_.sizes[l + 1]};
+}
+template <typename S>
+Eigen::Map<const MatrixT<S>> MlpT<S>::weight(int l) const {
+  return {params_.data() + offsets_[l], config_.sizes[l + 1], config_.sizes[l]};
+}
+template <typename S>
+Eigen::Map<const VectorT<S>> MlpT<S>::bias(int l) const {
+  return {params_.data() + offsets_[l] + Index(config_.sizes[l + 1]) * config_.sizes[l],
+          config_.sizes[l + 1]};
+}
+
+template <typename S>
+void MlpT<S>::reserve(Index batch, bool inputGrad) {
+  if (batch > capacity_) {
+    capacity_ = batch;
+    input_.resize(inputDim(), capacity_);
+    for (int l = 0; l < numLayers(); ++l) {
+      acts_[l].resize(config_.sizes[l + 1], capacity_);
+      if (l > 0 || deltaInput_) deltas_[l].resize(config_.sizes[l], capacity_);
+    }
+  }
+  if (inputGrad && !deltaInput_) {
+    deltaInput_ = true;
+    deltas_[0].resize(inputDim(), capacity_);
+  }
+}
+
+template <typename S>
+ConstRefT<S> MlpT<S>::forward(const ConstRefT<S>& x, bool training) {
+  if (x.rows() != inputDim())
+    throw Error(msg("mlp forward: input has ", x.rows(), " rows, the network takes ", inputDim()));
+  const Index n = x.cols();
+  reserve(n);
+  batch_ = n;
+  input_.leftCols(n) = x;
+  const bool drop = training && config_.dropout > 0.0;
+  dropoutScale_ = S(1);
+  for (int l = 0; l < numLayers(); ++l) {
+    const ConstRefT<S> prev = l == 0 ? input_.leftCols(n) : acts_[l - 1].leftCols(n);
+    auto Y = acts_[l].leftCols(n);
+    Y.noalias() = weight(l) * prev;
+    if (l + 1 < numLayers()) {
+      dropoutScale_ = biasReluDropout<S>(bias(l), Y, drop ? config_.dropout : 0.0,
+                                         drop ? &dropoutRng_ : nullptr);
+    } else {
+      Y.colwise() += bias(l);
+    }
+  }
+  return acts_.back().leftCols(n);
+}
+
+template <typename S>
+ConstRefT<S> MlpT<S>::backward(const ConstRefT<S>& dOut, bool inputGrad, bool accumulate) {
+  const Index n = batch_;
+  if (dOut.rows() != outputDim() || dOut.cols() != n)
+    throw Error(msg("mlp backward: dOut is ", dOut.rows(), "x", dOut.cols(),
+                    ", the last forward produced ", outputDim(), "x", n));
+  if (inputGrad) reserve(n, true);
+  const S* cur = dOut.data();
+  Index ld = dOut.outerStride();
+  for (int l = numLayers() - 1; l >= 0; --l) {
+    using CMap = Eigen::Map<const MatrixT<S>, 0, Eigen::OuterStride<>>;
+    const CMap dY(cur, config_.sizes[l + 1], n, Eigen::OuterStride<>(ld));
+    const ConstRefT<S> X = l == 0 ? input_.leftCols(n) : acts_[l - 1].leftCols(n);
+    Eigen::Map<MatrixT<S>> gW(grads_.data() + offsets_[l], config_.sizes[l + 1], config_.sizes[l]);
+    Eigen::Map<VectorT<S>> gb(gW.data() + gW.size(), config_.sizes[l + 1]);
+    if (accumulate) {
+      gW.noalias() += dY * X.transpose();
+      gb.noalias() += dY.rowwise().sum();
+    } else {
+      gW.noalias() = dY * X.transpose();
+      gb.noalias() = dY.rowwise().sum();
+    }
+    if (l == 0 && !inputGrad) break;
+    auto dX = deltas_[l].leftCols(n);
+    dX.noalias() = weight(l).transpose() * dY;
+    if (l > 0) reluDropoutBackward<S>(acts_[l - 1].leftCols(n), dX, dropoutScale_);
+    cur = dX.data();
+    ld = deltas_[l].outerStride();
+  }
+  if (!inputGrad) return deltas_.back().leftCols(0);
+  return deltas_[0].leftCols(n);
+}
+
+template <typename S>
+void MlpT<S>::write(ByteWriter& out) const {
+  out.pod<std::uint32_t>(static_cast<std::uint32_t>(config_.sizes.size()));
+  for (int s : config_.sizes) out.pod<std::int32_t>(s);
+  out.pod<double>(config_.dropout);
+  out.pod<double>(config_.hiddenGain);
+  out.pod<double>(config_.outputGain);
+  out.pod<std::uint64_t>(static_cast<std::uint64_t>(params_.size()));
+  const Eigen::VectorXf p = params_.template cast<float>();
+  out.raw(p.data(), sizeof(float) * p.size());
+}
+
+template <typename S>
+MlpT<S> MlpT<S>::read(ByteReader& in) {
+  MlpT<S> net;
+  const auto count = in.pod<std::uint32_t>("mlp layer count");
+  if (count < 2 || count > 64)
+    throw Error(msg(in.source(), ": mlp layer count ", count, " is not in [2, 64]"));
+  for (std::uint32_t i = 0; i < count; ++i)
+    net.config_.sizes.push_back(in.pod<std::int32_t>("mlp sizes"));
+  net.config_.dropout = in.pod<double>("mlp dropout");
+  net.config_.hiddenGain = in.pod<double>("mlp hidden gain");
+  net.config_.outputGain = in.pod<double>("mlp output gain");
+  try {
+    net.layout();
+  } catch (const Error& e) {
+    throw Error(msg(in.source(), ": ", e.what()));
+  }
+  const auto n = in.pod<std::uint64_t>("mlp parameter count");
+  if (n != static_cast<std::uint64_t>(net.params_.size()))
+    throw Error(msg(in.source(), ": mlp parameter count ", n, " does not match its sizes (",
+                    net.params_.size(), ")"));
+  Eigen::VectorXf p(net.params_.size());
+  in.raw(p.data(), sizeof(float) * p.size(), "mlp parameters");
+  net.params_ = p.cast<S>();
+  return net;
+}
+
+template <typename S>
+void MlpT<S>::save(const std::string& path) const {
+  saveObject(*this, path, "mlp");
+}
+
+template <typename S>
+MlpT<S> MlpT<S>::load(const std::string& path) {
+  return loadObject<MlpT<S>>(path, "mlp");
+}
+
+template class MlpT<float>;
+template class MlpT<double>;
+
+}  // namespace prec::nn
