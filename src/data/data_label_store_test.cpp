@@ -110,6 +110,14 @@ TEST(LabelStore, MetaIsKept) {
   EXPECT_EQ(LabelStore(db).meta("env").value_or(""), "hopper");
 }
 
+TEST(LabelStore, MustExistDoesNotCreate) {
+  ScratchDir dir;
+  EXPECT_THROW(LabelStore(dir.file("missing.db"), LabelStore::Open::kMustExist), Error);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("missing.db")));
+  { LabelStore created(dir.file("made.db")); }
+  EXPECT_EQ(LabelStore(dir.file("made.db"), LabelStore::Open::kMustExist).count(), 0u);
+}
+
 TEST(LabelStore, RefusesAFileThatIsNotADatabase) {
   ScratchDir dir;
   const std::string path = dir.file("junk.db");

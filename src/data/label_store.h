@@ -20,9 +20,10 @@ namespace prec::data {
 
 class LabelStore {
  public:
-  // Opens or creates the database. Throws prec::Error naming the path when it is not a
-  // database of ours (or cannot be opened).
-  explicit LabelStore(const std::string& path);
+  enum class Open { kCreate, kMustExist };
+  // Opens (or, with kCreate, creates) the database. Throws prec::Error naming the path when it
+  // is missing (kMustExist), not a database of ours, or cannot be opened.
+  explicit LabelStore(const std::string& path, Open mode = Open::kCreate);
   ~LabelStore();
   LabelStore(const LabelStore&) = delete;
   LabelStore& operator=(const LabelStore&) = delete;
