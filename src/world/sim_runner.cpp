@@ -117,6 +117,11 @@ void SimRunner::setPaused(bool paused) {
   wake_.notify_all();
 }
 
+void SimRunner::inspect(const FrameCallback& fn) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  fn(last_, *env_);
+}
+
 SimFrame SimRunner::lastFrame() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return last_;

@@ -63,6 +63,8 @@ class SimRunner {
   void setPaused(bool paused);
   bool paused() const { return paused_; }
 
+  // Calls fn with the env locked and the latest frame (e.g. to read body poses for tf).
+  void inspect(const FrameCallback& fn);
   SimFrame lastFrame() const;
   std::uint64_t rejectedActions() const { return rejected_; }
   std::string lastRejection() const;

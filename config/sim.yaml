@@ -1,0 +1,13 @@
+# sim_node parameters (private, ~name), with their defaults. Loaded by launch/sim.launch.
+# Topics (node namespace): observation (prec_msgs/Observation), joint_states
+# (sensor_msgs/JointState), geom_markers (visualization_msgs/MarkerArray, latched), /tf,
+# /clock (only with /use_sim_time), /diagnostics; subscribes action (prec_msgs/Action);
+# services reset (ResetSim), step (StepSim), pause (PauseSim). See docs/world.md.
+env: hopper              # hopper | walker2d | halfcheetah | ant
+real_time_factor: 1.0    # sim seconds per wall second; 0 = as fast as possible
+start_paused: false      # true: wait for pause(false) or blocking step calls
+auto_reset: true         # running free: reset with seed + 1 when an episode ends
+seed: 0                  # reset-noise seed of the first episode
+tf_rate: 50.0            # Hz (wall) of world -> body transforms; 0 = after every step
+frame_prefix: ""         # prepended to body frame names (several robots in one tf tree)
+world_frame: world       # parent frame of every body
