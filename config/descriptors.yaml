@@ -6,9 +6,9 @@ descriptors:
   eps: 1.0e-3
   hopper:
     rate_tau: 0.1
-    energy: {center: 0.0, scale: 1.0}
-    posture: {center: -2.0, scale: 1.0}
-    gait: {center: -1.0, scale: 1.0}
+    energy: {center: -0.31166, scale: 0.47858}
+    posture: {center: -1.9768, scale: 0.26911}
+    gait: {center: -3.39, scale: 0.36826}
   walker2d:
     rate_tau: 0.1
     energy: {center: 0.0, scale: 1.0}

@@ -127,16 +127,22 @@ int noiseRates(const Flags& f) {
   const int seeds = static_cast<int>(f.getInt("seeds", 3));
   const auto envs = splitList(f.get("envs", "hopper,walker2d,halfcheetah,ant"));
   users::SampleSpec s = spec(f);
-  std::printf("| env | noise | labels | changed | value changed | skipped | paper |\n");
-  std::printf("|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| env | noise | labels | changed | value changed | skipped | paper |"
+      " stochastic | myopic | mistake | skip | equal |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& env : envs) {
     const data::Pool pool = data::loadPool(poolPath(pattern, env));
     for (int noise = 1; noise <= 2; ++noise) {
       const users::ChangeCounts c = users::poolChangeRates(pool, config(f, env, noise), s, seeds);
-      std::printf("| %s | %d | %lld | %.1f%% | %.1f%% | %.1f%% | %s |\n", env.c_str(), noise,
+      std::printf("| %s | %d | %lld | %.1f%% | %.1f%% | %.1f%% | %s |", env.c_str(), noise,
                   static_cast<long long>(c.labels), 100.0 * c.share(),
                   100.0 * c.value_changed / c.labels, 100.0 * c.skipped / c.labels,
                   noise == 1 ? "~16%" : "~28%");
+      // Per type: the share of that type's labels it changed.
+      for (int t = 1; t <= 5; ++t)
+        std::printf(" %.1f%% |", c.by_type[t] ? 100.0 * c.changed_by_type[t] / c.by_type[t] : 0.0);
+      std::printf("\n");
     }
   }
   std::printf("(%d seeds x %zu distributions x %d users x %d labels per env and level)\n", seeds,

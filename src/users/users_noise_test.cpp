@@ -9,6 +9,7 @@
 
 #include "users/labeler.h"
 #include "users/noise.h"
+#include "users/noise_rates.h"
 #include "users/scripted_users.h"
 #include "util/error.h"
 
@@ -132,7 +133,8 @@ TEST(UsersNoise, EqualGivesHalfInsideDelta) {
 TEST(UsersNoise, TypesAreDrawnUniformly) {
   std::mt19937_64 rng(9);
   std::array<int, 6> counts{};
-  for (int i = 0; i < kN; ++i) ++counts[static_cast<int>(drawNoiseType(level1(), rng))];
+  const NoiseLevel lvl = level1();
+  for (int i = 0; i < kN; ++i) ++counts[static_cast<int>(drawNoiseType(lvl, rng))];
   EXPECT_EQ(counts[0], 0);
   const double sd = std::sqrt(kN * 0.2 * 0.8);
   for (int t = 1; t <= 5; ++t) EXPECT_NEAR(counts[t], kN / 5.0, 4 * sd) << t;
@@ -165,6 +167,27 @@ TEST(UsersNoise, NoneKeepsTheCleanLabel) {
   std::mt19937_64 rng(1);
   EXPECT_EQ(applyNoise(NoiseType::kNone, 0.51, 0.0, kEta, level2(), rng).value, 1.0f);
   EXPECT_EQ(applyNoise(NoiseType::kNone, 0.5, 1.0, kEta, level2(), rng).value, 0.0f);
+}
+
+TEST(UsersNoise, CountChangesCountsValueAndSkip) {
+  data::LabelSet l;
+  l.user_ids = {"a"};
+  l.user = {0, 0, 0, 0};
+  l.segment = {0, 1, 2, 3};
+  l.value = {1.0f, 0.5f, 0.0f, 1.0f};
+  l.weight = {1.0f, 1.0f, 0.0f, 1.0f};
+  data::GroundTruth g;
+  g.w = Eigen::MatrixXd::Constant(1, 3, 1.0 / 3);
+  g.clean_value = {1.0f, 1.0f, 0.0f, 0.0f};
+  g.noise_type = {NoiseType::kMyopic, NoiseType::kEqual, NoiseType::kSkip, NoiseType::kMistake};
+  const ChangeCounts c = countChanges(l, g);
+  EXPECT_EQ(c.labels, 4);
+  EXPECT_EQ(c.changed, 3);  // equal (value), skip (weight), mistake (value)
+  EXPECT_EQ(c.value_changed, 2);
+  EXPECT_EQ(c.skipped, 1);
+  EXPECT_EQ(c.changed_by_type[static_cast<int>(NoiseType::kMyopic)], 0);
+  EXPECT_EQ(c.changed_by_type[static_cast<int>(NoiseType::kSkip)], 1);
+  EXPECT_DOUBLE_EQ(c.share(), 0.75);
 }
 
 }  // namespace
