@@ -5,15 +5,15 @@
 descriptors:
   eps: 1.0e-3
   hopper:
-    rate_tau: 0.1
+    rate_tau: 0.03
     energy: {center: -0.31166, scale: 0.47858}
-    posture: {center: -1.9768, scale: 0.26911}
+    posture: {center: -2.4415, scale: 0.29531}
     gait: {center: -3.39, scale: 0.36826}
   walker2d:
-    rate_tau: 0.1
-    energy: {center: 0.0, scale: 1.0}
-    posture: {center: -2.0, scale: 1.0}
-    gait: {center: -1.0, scale: 1.0}
+    rate_tau: 0.03
+    energy: {center: 0.35358, scale: 0.40593}
+    posture: {center: -1.568, scale: 0.4194}
+    gait: {center: -2.4677, scale: 0.22962}
   halfcheetah:
     rate_tau: 0.1
     target_speed: 3.0
