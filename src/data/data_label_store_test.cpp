@@ -1,6 +1,7 @@
 // The SQLite label store: durability across reopen and SIGKILL, idempotency, append-only.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -67,6 +68,21 @@ TEST(LabelStore, IdempotentByLabelId) {
   LabelStore reopened(db);
   EXPECT_EQ(reopened.commit({validLabel("a"), validLabel("c")}), (std::vector<bool>{false, false}));
   EXPECT_EQ(reopened.count(), 3u);
+}
+
+TEST(LabelStore, StoredRowsCannotBeUpdatedOrDeleted) {
+  ScratchDir dir;
+  const std::string db = dir.file("labels.db");
+  LabelStore store(db);
+  store.commit({validLabel("a"), validLabel("b")});
+  // Even a second connection going around the class cannot remove or rewrite a label.
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &raw), SQLITE_OK);
+  EXPECT_NE(sqlite3_exec(raw, "DELETE FROM labels", nullptr, nullptr, nullptr), SQLITE_OK);
+  EXPECT_NE(sqlite3_exec(raw, "UPDATE labels SET value = 0", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(raw);
+  EXPECT_EQ(store.count(), 2u);
+  store.forEach([](const CollectedLabel& l) { EXPECT_EQ(l.value, 1.0f); });
 }
 
 TEST(LabelStore, InlineSegmentRoundTrips) {
