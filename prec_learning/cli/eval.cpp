@@ -1,0 +1,84 @@
+// `prec eval clustering`: the seed's Table 1 (src/eval/clustering_experiment). Thin: flags,
+// printing and writing the tables.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "command.h"
+#include "eval/clustering_experiment.h"
+#include "learning/baselines/clustering_method.h"
+#include "users/preference_dists.h"
+#include "util/error.h"
+
+namespace prec::cli {
+namespace {
+
+const char* kUsage =
+    "usage: prec eval clustering [--envs all|hopper,...] [--dists all|three_groups,...]\n"
+    "          [--k 2,3,5] [--seeds 0,1,2] [--methods all|PREC,...] [--config config/paper.yaml]\n"
+    "          [--pools data/pools/{env}.h5] [--noise 0] [--out results/clustering]\n"
+    "  finished runs (JSON under OUT/runs/) are read back, not redone\n";
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+template <typename T>
+std::vector<T> numbers(const std::string& flag, const std::string& s) {
+  std::vector<T> out;
+  for (const std::string& item : split(s)) {
+    try {
+      std::size_t used = 0;
+      const long long v = std::stoll(item, &used);
+      if (used != item.size() || v < 0) throw std::invalid_argument(item);
+      out.push_back(static_cast<T>(v));
+    } catch (const std::exception&) {
+      throw Error(msg("flag --", flag, ": '", item, "' is not a non-negative integer"));
+    }
+  }
+  return out;
+}
+
+int runEval(const std::vector<std::string>& args) {
+  if (args.size() < 2 || args[1] != "clustering") {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+  const Flags f(args, 2);
+  eval::ClusteringExperimentSpec spec;
+  const std::string envs = f.get("envs", "all");
+  spec.envs = envs == "all" ? std::vector<std::string>{"hopper", "walker2d", "halfcheetah", "ant"}
+                            : split(envs);
+  const std::string dists = f.get("dists", "all");
+  spec.dists = dists == "all" ? users::distNames() : split(dists);
+  spec.ks = numbers<int>("k", f.get("k", "2,3,5"));
+  spec.seeds = numbers<std::uint64_t>("seeds", f.get("seeds", "0,1,2"));
+  const std::string methods = f.get("methods", "all");
+  spec.methods = methods == "all" ? learning::clusteringMethodNames() : split(methods);
+  spec.config_path = f.get("config", std::string(PREC_SOURCE_DIR) + "/config/paper.yaml");
+  spec.config = eval::loadMergedConfig(spec.config_path);
+  spec.pool_pattern = f.get("pools", std::string(PREC_SOURCE_DIR) + "/data/pools/{env}.h5");
+  spec.out_dir = f.get("out", "results/clustering");
+  spec.noise_level = static_cast<int>(f.getInt("noise", 0));
+  for (const auto& m : spec.methods) learning::makeClusteringMethod(m, spec.config);  // names
+
+  const auto runs = eval::runClusteringExperiment(spec);
+  const std::string t1 = eval::table1Markdown(runs, spec.methods, spec.ks);
+  const std::string per_env = eval::perEnvMarkdown(runs, spec.methods, spec.ks);
+  std::printf("## Table 1 (mean over envs)\n\n%s\n## Per env\n%s", t1.c_str(), per_env.c_str());
+  std::filesystem::create_directories(spec.out_dir);
+  std::ofstream(spec.out_dir + "/table1.md") << t1;
+  std::ofstream(spec.out_dir + "/per_env.md") << per_env;
+  return 0;
+}
+
+const bool kRegistered = registerCommand(
+    {"eval", "clustering experiment: the seed's Table 1 (eval clustering)", &runEval});
+
+}  // namespace
+}  // namespace prec::cli

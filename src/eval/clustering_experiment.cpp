@@ -1,0 +1,213 @@
+#include "eval/clustering_experiment.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "data/pool.h"
+#include "eval/clustering_metrics.h"
+#include "learning/baselines/clustering_method.h"
+#include "learning/spr_features.h"
+#include "users/scripted_users.h"
+#include "util/error.h"
+#include "util/progress.h"
+
+namespace prec::eval {
+namespace fs = std::filesystem;
+namespace {
+
+std::string slug(const std::string& name) {
+  std::string out;
+  for (char c : name) {
+    if (std::isalnum(static_cast<unsigned char>(c)))
+      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    else if (!out.empty() && out.back() != '-')
+      out += '-';
+  }
+  while (!out.empty() && out.back() == '-') out.pop_back();
+  return out;
+}
+
+std::string replaceEnv(std::string pattern, const std::string& env) {
+  const auto at = pattern.find("{env}");
+  if (at != std::string::npos) pattern.replace(at, 5, env);
+  return pattern;
+}
+
+// The frozen encoder of one env: trained once on the pool and cached under <out>/cache/.
+learning::Encoder envEncoder(const data::Pool& pool, const ClusteringExperimentSpec& spec,
+                             const std::string& env) {
+  const fs::path path = fs::path(spec.out_dir) / "cache" / (env + "_spr_encoder.bin");
+  if (fs::exists(path)) return learning::Encoder::load(path.string());
+  fs::create_directories(path.parent_path());
+  const learning::SprConfig cfg = learning::loadSprConfig(spec.config_path);
+  ProgressBar bar("spr " + env, static_cast<std::uint64_t>(cfg.epochs), spec.progress);
+  learning::SprResult r =
+      learning::trainSpr(learning::poolTransitions(pool), cfg, [&](int, double loss) {
+        bar.setNote(msg("mse ", loss));
+        bar.advance();
+      });
+  bar.finish();
+  r.encoder.save(path.string());
+  return r.encoder;
+}
+
+// Labels -> LabelledSegments over the distinct labelled segments, and their phi.
+learning::LabelledSegments buildInputs(const users::SampledLabels& s, const data::Pool& pool,
+                                       learning::Encoder& encoder,
+                                       const users::DescriptorParams& desc, Eigen::MatrixXd* phi) {
+  std::map<std::int64_t, int> index;
+  std::vector<std::int64_t> starts;
+  learning::LabelledSegments d;
+  d.num_users = static_cast<int>(s.labels.user_ids.size());
+  d.segment_length = pool.segment_length;
+  for (std::size_t m = 0; m < s.labels.size(); ++m) {
+    const std::int64_t row = s.labels.segment[m];
+    auto it = index.find(row);
+    if (it == index.end()) {
+      it = index.emplace(row, static_cast<int>(starts.size())).first;
+      starts.push_back(pool.segment_starts.at(row));
+    }
+    d.user.push_back(s.labels.user[m]);
+    d.segment.push_back(it->second);
+    d.value.push_back(s.labels.value[m]);
+    d.weight.push_back(s.labels.weight[m]);
+  }
+  const learning::SprTransitions tr = learning::poolTransitions(pool);
+  d.features =
+      learning::buildFeatureCache(encoder, tr.states, tr.actions, starts, pool.segment_length)
+          .features;
+  phi->resize(static_cast<Eigen::Index>(starts.size()), 3);
+  for (const auto& [row, j] : index)
+    phi->row(j) = users::describe(desc, users::segmentView(pool, row)).transpose();
+  return d;
+}
+
+void writeRunJson(const fs::path& path, const RunScore& r, const Eigen::MatrixXd& w,
+                  const std::vector<int>& z, const std::string& diagnostics) {
+  fs::create_directories(path.parent_path());
+  std::ostringstream o;
+  o.precision(10);
+  o << "{\"env\": \"" << r.env << "\", \"dist\": \"" << r.dist << "\", \"seed\": " << r.seed
+    << ", \"k\": " << r.k << ", \"method\": \"" << r.method << "\", \"sh\": " << r.sh
+    << ", \"ch\": " << r.ch << ", \"defined\": " << (r.defined ? "true" : "false")
+    << ", \"non_empty\": " << r.non_empty << ", \"seconds\": " << r.seconds << ",\n \"users\": [";
+  for (Eigen::Index i = 0; i < w.rows(); ++i)
+    o << (i ? ",\n  " : "\n  ") << "{\"w\": [" << w(i, 0) << ", " << w(i, 1) << ", " << w(i, 2)
+      << "], \"cluster\": " << z[i] << "}";
+  o << "],\n \"diagnostics\": " << diagnostics << "}\n";
+  const fs::path tmp = path.string() + ".tmp";
+  std::ofstream(tmp) << o.str();
+  fs::rename(tmp, path);  // a run counts as finished only once its file is complete
+}
+
+RunScore readRunJson(const fs::path& path) {
+  const YAML::Node j = YAML::LoadFile(path.string());  // JSON is YAML's flow subset
+  RunScore r;
+  r.env = j["env"].as<std::string>();
+  r.dist = j["dist"].as<std::string>();
+  r.method = j["method"].as<std::string>();
+  r.seed = j["seed"].as<std::uint64_t>();
+  r.k = j["k"].as<int>();
+  r.sh = j["sh"].as<double>();
+  r.ch = j["ch"].as<double>();
+  r.defined = j["defined"].as<bool>();
+  r.non_empty = j["non_empty"].as<int>();
+  r.seconds = j["seconds"].as<double>();
+  return r;
+}
+
+}  // namespace
+
+std::vector<RunScore> runClusteringExperiment(const ClusteringExperimentSpec& spec) {
+  std::vector<RunScore> out;
+  const int users = learning::configOr(spec.config, "data", "users", 30);
+  const int labels = learning::configOr(spec.config, "data", "labels_per_user", 50);
+  const double eta = learning::configOr(spec.config, "data", "eta", 0.5);
+  const std::uint64_t total = spec.envs.size() * spec.dists.size() * spec.seeds.size() *
+                              spec.ks.size() * spec.methods.size();
+  ProgressBar bar("clustering runs", total, spec.progress);
+  for (const std::string& env : spec.envs) {
+    const std::string pool_path = replaceEnv(spec.pool_pattern, env);
+    std::unique_ptr<data::Pool> pool;
+    std::unique_ptr<learning::Encoder> encoder;
+    const users::UsersConfig ucfg = users::loadUsersConfig(env, spec.noise_level);
+    for (const std::string& dist : spec.dists)
+      for (std::uint64_t seed : spec.seeds) {
+        const fs::path dir =
+            fs::path(spec.out_dir) / "runs" / env / dist / ("seed" + std::to_string(seed));
+        std::unique_ptr<learning::LabelledSegments> inputs;
+        Eigen::MatrixXd phi, w;
+        for (int k : spec.ks)
+          for (const std::string& method : spec.methods) {
+            const fs::path file = dir / (slug(method) + "_k" + std::to_string(k) + ".json");
+            bar.setNote(msg(env, " ", dist, " s", seed, " k", k, " ", method));
+            if (fs::exists(file)) {
+              out.push_back(readRunJson(file));
+              bar.advance();
+              continue;
+            }
+            if (!inputs) {  // load pool, encoder, users and features only when needed
+              if (!pool) pool = std::make_unique<data::Pool>(data::loadPool(pool_path));
+              if (!encoder)
+                encoder = std::make_unique<learning::Encoder>(envEncoder(*pool, spec, env));
+              users::SampleSpec ss;
+              ss.dist = dist;
+              ss.users = users;
+              ss.labels_per_user = labels;
+              ss.seed = seed;
+              ss.eta = eta;
+              ss.pool_path = pool_path;
+              const users::SampledLabels s = users::sampleUsers(ss, *pool, ucfg);
+              w = s.truth.w;
+              inputs = std::make_unique<learning::LabelledSegments>(
+                  buildInputs(s, *pool, *encoder, ucfg.descriptors, &phi));
+            }
+            const auto t0 = std::chrono::steady_clock::now();
+            auto m = learning::makeClusteringMethod(method, spec.config);
+            const std::vector<int> z = m->cluster({inputs.get(), &phi}, k, seed);
+            RunScore r{env, dist, method, seed, k};
+            r.seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            r.non_empty = countClusters(z);
+            r.defined = r.non_empty >= 2 && r.non_empty <= users - 1;
+            if (r.defined) {
+              r.sh = silhouetteScore(w, z);
+              r.ch = calinskiHarabasz(w, z);
+            }
+            writeRunJson(file, r, w, z, m->diagnosticsJson());
+            out.push_back(r);
+            bar.advance();
+          }
+      }
+  }
+  bar.finish();
+  return out;
+}
+
+YAML::Node loadMergedConfig(const std::string& path) {
+  YAML::Node node;
+  try {
+    node = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw Error(msg("config ", path, ": ", e.what()));
+  }
+  if (!node["base"]) return node;
+  const fs::path base = fs::path(path).parent_path() / node["base"].as<std::string>();
+  YAML::Node merged = loadMergedConfig(base.string());
+  for (const auto& section : node) {
+    const std::string key = section.first.as<std::string>();
+    if (key == "base") continue;
+    if (section.second.IsMap() && merged[key] && merged[key].IsMap()) {
+      for (const auto& kv : section.second) merged[key][kv.first.as<std::string>()] = kv.second;
+    } else {
+      merged[key] = section.second;
+    }
+  }
+  return merged;
+}
+
+}  // namespace prec::eval
