@@ -2,27 +2,28 @@
 # Per env: the planner cost weights (shared by medium and expert), the torso height below
 # which the height term applies, and per tier the MPPI budget, the ranges the per-episode
 # style is drawn from (speed m/s, lean rad, ctrl/smooth scales log-uniform) and the std of
-# the noise added to executed actions. Horizons are in env steps (dt 0.008 for hopper and
+# the noise added to executed actions. max_tilt > 0 makes the planner treat a larger tilt
+# as a fall (halfcheetah otherwise flips onto its back and stays there). Horizons are in env steps (dt 0.008 for hopper and
 # walker2d, 0.05 for halfcheetah and ant); substeps/euler set the coarser planning model.
 hopper:
-  weights: {vel: 1.0, lateral: 0.0, height: 20.0, upright: 10.0, ctrl: 0.01, smooth: 0.02, fall_penalty: 50.0}
+  weights: {vel: 1.0, lateral: 0.0, height: 50.0, upright: 30.0, ctrl: 0.01, smooth: 0.02, fall_penalty: 50.0, max_tilt: 0.0}
   target_height: 1.1
   medium:
-    planner: {horizon: 50, knots: 5, samples: 8, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
+    planner: {horizon: 80, knots: 5, samples: 8, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
     speed: [0.4, 1.0]
     lean: [-0.05, 0.05]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]
     action_noise: 0.1
   expert:
-    planner: {horizon: 60, knots: 5, samples: 16, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
-    speed: [1.2, 2.0]
+    planner: {horizon: 100, knots: 6, samples: 16, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
+    speed: [0.8, 1.5]
     lean: [-0.05, 0.05]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]
     action_noise: 0.0
 walker2d:
-  weights: {vel: 1.0, lateral: 0.0, height: 20.0, upright: 5.0, ctrl: 0.01, smooth: 0.02, fall_penalty: 50.0}
+  weights: {vel: 1.0, lateral: 0.0, height: 20.0, upright: 5.0, ctrl: 0.01, smooth: 0.02, fall_penalty: 50.0, max_tilt: 0.0}
   target_height: 1.1
   medium:
     planner: {horizon: 40, knots: 4, samples: 8, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
@@ -39,7 +40,7 @@ walker2d:
     smooth_scale: [0.3, 3.0]
     action_noise: 0.0
 halfcheetah:
-  weights: {vel: 1.0, lateral: 0.0, height: 0.0, upright: 2.0, ctrl: 0.05, smooth: 0.02, fall_penalty: 0.0}
+  weights: {vel: 1.0, lateral: 0.0, height: 0.0, upright: 5.0, ctrl: 0.05, smooth: 0.02, fall_penalty: 100.0, max_tilt: 0.8}
   target_height: 0.0
   medium:
     planner: {horizon: 12, knots: 4, samples: 8, noise: 1.0, temperature: 0.0, substeps: 3, euler: 1}
@@ -56,7 +57,7 @@ halfcheetah:
     smooth_scale: [0.3, 3.0]
     action_noise: 0.0
 ant:
-  weights: {vel: 1.0, lateral: 0.5, height: 5.0, upright: 5.0, ctrl: 0.2, smooth: 0.05, fall_penalty: 50.0}
+  weights: {vel: 1.0, lateral: 0.5, height: 5.0, upright: 5.0, ctrl: 0.2, smooth: 0.05, fall_penalty: 50.0, max_tilt: 0.0}
   target_height: 0.5
   medium:
     planner: {horizon: 12, knots: 4, samples: 8, noise: 0.8, temperature: 0.0, substeps: 2, euler: 1}

@@ -1,6 +1,7 @@
 #include "world/planner_task.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "util/error.h"
 
@@ -31,19 +32,18 @@ PlannerTask::PlannerTask(std::string env, TaskWeights weights, TaskStyle style)
       spec_(robotSpec(env_)),
       free_base_(env_ == "ant") {}
 
+double PlannerTask::tilt(const mjData* d) const {
+  if (!free_base_) return d->qpos[2] - style_.lean;
+  const double qx = d->qpos[4], qy = d->qpos[5];
+  return 2 * (qx * qx + qy * qy);  // 1 - (body z axis . world z axis)
+}
+
 double PlannerTask::stepCost(const mjModel* m, const mjData* d, double x_before, double dt,
                              const double* u, const double* u_prev) const {
   const double vx = (d->qpos[0] - x_before) / dt;
-  double lateral = 0, z, tilt;
-  if (free_base_) {
-    lateral = d->qvel[1];
-    z = d->qpos[2];
-    const double qx = d->qpos[4], qy = d->qpos[5];
-    tilt = 2 * (qx * qx + qy * qy);  // 1 - (body z axis . world z axis)
-  } else {
-    z = d->qpos[1];
-    tilt = d->qpos[2] - style_.lean;
-  }
+  const double lateral = free_base_ ? d->qvel[1] : 0.0;
+  const double z = free_base_ ? d->qpos[2] : d->qpos[1];
+  const double e_up = tilt(d);
   double usq = 0, dusq = 0;
   for (int i = 0; i < m->nu; ++i) {
     usq += u[i] * u[i];
@@ -52,11 +52,12 @@ double PlannerTask::stepCost(const mjModel* m, const mjData* d, double x_before,
   const double low = std::max(0.0, style_.target_height - z);
   const double dv = vx - style_.target_speed;
   return weights_.vel * dv * dv + weights_.lateral * lateral * lateral +
-         weights_.height * low * low + weights_.upright * tilt * tilt +
+         weights_.height * low * low + weights_.upright * e_up * e_up +
          weights_.ctrl * style_.ctrl_scale * usq + weights_.smooth * style_.smooth_scale * dusq;
 }
 
 bool PlannerTask::healthy(const mjModel* m, const mjData* d) const {
+  if (weights_.max_tilt > 0 && !(std::abs(tilt(d)) <= weights_.max_tilt)) return false;
   return !spec_.healthy || spec_.healthy(m, d);
 }
 

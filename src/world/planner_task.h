@@ -5,8 +5,8 @@
 //       + w_upright e_up^2 + w_ctrl |u|^2 + w_smooth |u - u_prev|^2
 // where v* is the episode's target speed, z* a target torso height, and e_up the tilt:
 // the pitch angle minus the episode's lean for the planar robots, 1 - (body z . world z)
-// for the ant. A rollout that breaks the robot's health rule stops and pays
-// fall_penalty for every remaining horizon step, so falling always costs more than walking.
+// for the ant. A rollout that breaks the robot's health rule (or tilts past max_tilt) stops and
+// pays fall_penalty for every remaining horizon step, so falling always costs more than walking.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -25,6 +25,10 @@ struct TaskWeights {
   double ctrl = 0;
   double smooth = 0;
   double fall_penalty = 100;
+  // A tilt |e_up| above this counts as a fall for the planner even when the robot's own
+  // rule allows it (halfcheetah never terminates but cannot recover from lying on its
+  // back within a horizon); 0 disables it.
+  double max_tilt = 0;
 };
 
 // One episode's goal and style: drawn per episode so the pool covers descriptor space.
@@ -46,10 +50,13 @@ class PlannerTask {
   // Cost of one env step that moved the torso from x_before; u and u_prev have model->nu.
   double stepCost(const mjModel* m, const mjData* d, double x_before, double dt, const double* u,
                   const double* u_prev) const;
-  // The robot's own health rule (world/<robot>.cpp); always true for halfcheetah.
+  // The robot's own health rule (world/<robot>.cpp; always true for halfcheetah), and
+  // tilt within max_tilt when that is set.
   bool healthy(const mjModel* m, const mjData* d) const;
 
  private:
+  double tilt(const mjData* d) const;  // e_up
+
   std::string env_;
   TaskWeights weights_;
   TaskStyle style_;

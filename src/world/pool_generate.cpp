@@ -49,8 +49,8 @@ struct Reader {
 MpcBehaviourSettings readTier(const Reader& env, const std::string& tier) {
   MpcBehaviourSettings s;
   Reader w = env.sub("weights");
-  s.weights = {w.num("vel"),  w.num("lateral"), w.num("height"),      w.num("upright"),
-               w.num("ctrl"), w.num("smooth"),  w.num("fall_penalty")};
+  s.weights = {w.num("vel"),  w.num("lateral"), w.num("height"),       w.num("upright"),
+               w.num("ctrl"), w.num("smooth"),  w.num("fall_penalty"), w.num("max_tilt")};
   s.target_height = env.num("target_height");
   Reader t = env.sub(tier);
   Reader p = t.sub("planner");
@@ -78,10 +78,11 @@ std::string settingsJson(const MpcBehaviourSettings& s) {
              ",\"substeps\":", p.substeps, ",\"euler\":", p.euler ? "true" : "false",
              "},\"weights\":{\"vel\":", w.vel, ",\"lateral\":", w.lateral, ",\"height\":", w.height,
              ",\"upright\":", w.upright, ",\"ctrl\":", w.ctrl, ",\"smooth\":", w.smooth,
-             ",\"fall_penalty\":", w.fall_penalty, "},\"target_height\":", s.target_height,
-             ",\"speed\":", range(s.speed), ",\"lean\":", range(s.lean),
-             ",\"ctrl_scale\":", range(s.ctrl_scale), ",\"smooth_scale\":", range(s.smooth_scale),
-             ",\"action_noise\":", s.action_noise, "}");
+             ",\"fall_penalty\":", w.fall_penalty, ",\"max_tilt\":", w.max_tilt,
+             "},\"target_height\":", s.target_height, ",\"speed\":", range(s.speed),
+             ",\"lean\":", range(s.lean), ",\"ctrl_scale\":", range(s.ctrl_scale),
+             ",\"smooth_scale\":", range(s.smooth_scale), ",\"action_noise\":", s.action_noise,
+             "}");
 }
 
 }  // namespace

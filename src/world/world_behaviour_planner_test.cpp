@@ -113,6 +113,28 @@ TEST(MppiPlanner, KeepsTheHopperUpLongerThanRandomActions) {
   EXPECT_FALSE(fell) << "the planner fell after " << planned.size() << " steps";
 }
 
+TEST(PlannerTask, MaxTiltTurnsAFlippedCheetahIntoAFall) {
+  auto env = makeEnv("halfcheetah");
+  env->reset(0);
+  mjData* d = env->data();
+  TaskWeights w;
+  w.upright = 1;
+  PlannerTask lenient("halfcheetah", w, TaskStyle{});
+  w.max_tilt = 0.8;
+  PlannerTask strict("halfcheetah", w, TaskStyle{});
+  EXPECT_TRUE(strict.healthy(env->model(), d));
+  d->qpos[2] = 3.1;  // on its back
+  EXPECT_TRUE(lenient.healthy(env->model(), d)) << "halfcheetah's own rule never fails";
+  EXPECT_FALSE(strict.healthy(env->model(), d));
+  // The upright term grows with the tilt.
+  std::vector<double> u(6, 0.0);
+  const double flipped =
+      lenient.stepCost(env->model(), d, d->qpos[0], env->dt(), u.data(), u.data());
+  d->qpos[2] = 0.1;
+  const double level = lenient.stepCost(env->model(), d, d->qpos[0], env->dt(), u.data(), u.data());
+  EXPECT_GT(flipped, level);
+}
+
 TEST(MppiPlanner, RejectsBadSettings) {
   auto env = makeEnv("hopper");
   PlannerSettings s = tinyPlanner(1);

@@ -17,7 +17,7 @@ std::string writeTinyConfig() {
   std::ofstream out(path);
   out << "hopper:\n"
          "  weights: {vel: 1, lateral: 0, height: 20, upright: 10, ctrl: 0.01, smooth: 0.02, "
-         "fall_penalty: 50}\n"
+         "fall_penalty: 50, max_tilt: 0}\n"
          "  target_height: 1.1\n";
   for (const char* tier : {"medium", "expert"}) {
     out << "  " << tier << ":\n"
