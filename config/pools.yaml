@@ -60,14 +60,14 @@ ant:
   weights: {vel: 1.0, lateral: 0.5, height: 5.0, upright: 5.0, ctrl: 0.2, smooth: 0.05, fall_penalty: 50.0, max_tilt: 0.0}
   target_height: 0.5
   medium:
-    planner: {horizon: 12, knots: 4, samples: 8, noise: 0.8, temperature: 0.0, substeps: 2, euler: 1}
+    planner: {horizon: 12, knots: 5, samples: 8, noise: 0.3, temperature: 0.0, substeps: 3, euler: 1}
     speed: [0.3, 0.8]
     lean: [0.0, 0.0]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]
     action_noise: 0.1
   expert:
-    planner: {horizon: 16, knots: 4, samples: 16, noise: 0.8, temperature: 0.0, substeps: 2, euler: 1}
+    planner: {horizon: 16, knots: 6, samples: 12, noise: 0.3, temperature: 0.0, substeps: 3, euler: 1}
     speed: [1.0, 2.0]
     lean: [0.0, 0.0]
     ctrl_scale: [0.3, 3.0]
