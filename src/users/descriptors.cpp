@@ -51,7 +51,8 @@ bool isLocomotionWalker(const std::string& env) {
 // and world z from the quaternion with its roll/pitch angular velocity.
 void tilt(const Layout& l, const float* o, double* angle, double* rate) {
   if (l.planar) {
-    *angle = o[1];
+    // Wrapped to (-pi, pi]: the cheetah's pitch hinge is unbounded and can turn over fully.
+    *angle = std::atan2(std::sin(double(o[1])), std::cos(double(o[1])));
     *rate = o[l.vel + 2];
     return;
   }

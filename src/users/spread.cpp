@@ -122,8 +122,11 @@ DescriptorParams calibrate(const data::Pool& pool, DescriptorParams p, double sp
     for (int c = 0; c < 3; ++c) g[c].push_back(std::log(p.eps + raw[c]));
   }
   for (int c = 0; c < 3; ++c) {
-    p.squash[c].center = percentile(g[c], 50);
-    const double range = percentile(g[c], 95) - percentile(g[c], 5);
+    // The midpoint of the 5th and 95th percentiles, not the median: a pool can hold a point
+    // mass (e.g. cheetahs running on their backs, all at tilt pi) that would pin the median.
+    const double lo = percentile(g[c], 5), hi = percentile(g[c], 95);
+    p.squash[c].center = 0.5 * (lo + hi);
+    const double range = hi - lo;
     p.squash[c].scale = std::max(1e-6, range / (2.0 * std::log(9.0)));
   }
   return p;

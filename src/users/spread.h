@@ -38,8 +38,8 @@ SpreadStats describeSpread(const data::Pool& pool, const DescriptorParams& p,
 // A readable table of the stats and the verdict.
 std::string formatSpread(const SpreadStats& s);
 
-// Squash constants fitted to a pool: center = median of g = log(eps + raw), scale = the
-// 5th-95th range of g / (2 ln 9), so those percentiles map to 0.9 and 0.1. For halfcheetah
+// Squash constants fitted to a pool: with g = log(eps + raw), center = (p05(g) + p95(g)) / 2
+// and scale = (p95(g) - p05(g)) / (2 ln 9), so those percentiles map to 0.9 and 0.1. For halfcheetah
 // and ant the target speed is first set to the given quantile of segment mean forward speed.
 DescriptorParams calibrate(const data::Pool& pool, DescriptorParams p, double speed_quantile);
 // The YAML text of one env's entry, for config/descriptors.yaml.

@@ -162,5 +162,11 @@ TEST(UsersDescriptors, RepositoryConfigLoadsForEveryEnv) {
   EXPECT_THROW(loadDescriptorParams(defaultDescriptorConfig(), "humanoid"), Error);
 }
 
+TEST(UsersDescriptors, PlanarPitchIsWrapped) {
+  const DescriptorParams p = unitParams("hopper");
+  const HopperSegment turned(0.25 + 2 * M_PI, 0.5, 2.0);  // a full turn over is upright again
+  EXPECT_NEAR(rawDescriptors(p, turned.view(), uniformWeights(50))[1], 0.25, 1e-5);
+}
+
 }  // namespace
 }  // namespace prec::users
