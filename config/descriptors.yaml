@@ -22,7 +22,7 @@ descriptors:
     speed: {center: -0.11513, scale: 0.12056}
   ant:
     rate_tau: 0.1
-    target_speed: 1.0
-    posture: {center: -1.0, scale: 1.0}
-    direction: {center: -2.0, scale: 1.0}
-    speed: {center: 0.0, scale: 1.0}
+    target_speed: 0.41445
+    posture: {center: -0.43834, scale: 0.67553}
+    direction: {center: -1.4556, scale: 0.6007}
+    speed: {center: -0.44266, scale: 0.28387}

@@ -28,7 +28,7 @@ const char* kUsage =
     "                          --seed 0 --envs hopper,walker2d,halfcheetah,ant]\n"
     "       prec users noise-rates --pools DIR_OR_PATTERN [--seeds 3 --users 30 --labels 50]\n"
     "       prec users describe --pool FILE [--csv phi.csv]\n"
-    "       prec users calibrate --pool FILE [--speed-quantile 50]\n"
+    "       prec users calibrate --pool FILE [--speed-quantile 50] [--holdout]\n"
     "  a pools pattern contains {env} (data/pools/{env}.h5); a directory means DIR/{env}.h5\n";
 
 std::string configDir(const Flags& f) {
@@ -166,13 +166,20 @@ int describe(const Flags& f) {
   return 0;
 }
 
+// --holdout fits on the even segment rows and checks the spread on the odd ones.
 int calibrate(const Flags& f) {
   const data::Pool pool = data::loadPool(f.require("pool"));
-  const users::DescriptorParams p = users::calibrate(
-      pool, users::loadDescriptorParams(configDir(f) + "/descriptors.yaml", pool.env),
-      f.getDouble("speed-quantile", 50));
+  const bool holdout = f.has("holdout");
+  const users::DescriptorParams p =
+      users::calibrate(holdout ? users::everyOtherSegment(pool, 0) : pool,
+                       users::loadDescriptorParams(configDir(f) + "/descriptors.yaml", pool.env),
+                       f.getDouble("speed-quantile", 50));
   std::fputs(users::formatCalibration(p).c_str(), stdout);
-  std::fputs(users::formatSpread(users::describeSpread(pool, p)).c_str(), stderr);
+  if (holdout) std::fputs("held-out (odd) segments:\n", stderr);
+  std::fputs(users::formatSpread(
+                 users::describeSpread(holdout ? users::everyOtherSegment(pool, 1) : pool, p))
+                 .c_str(),
+             stderr);
   return 0;
 }
 

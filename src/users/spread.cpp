@@ -132,6 +132,14 @@ DescriptorParams calibrate(const data::Pool& pool, DescriptorParams p, double sp
   return p;
 }
 
+data::Pool everyOtherSegment(const data::Pool& pool, int parity) {
+  data::Pool half = pool;
+  half.segment_starts.clear();
+  for (std::size_t j = parity & 1; j < pool.segment_starts.size(); j += 2)
+    half.segment_starts.push_back(pool.segment_starts[j]);
+  return half;
+}
+
 std::string formatCalibration(const DescriptorParams& p) {
   const bool walker = p.env == "hopper" || p.env == "walker2d";
   const char* keys_w[3] = {"energy", "posture", "gait"};

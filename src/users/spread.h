@@ -39,9 +39,13 @@ SpreadStats describeSpread(const data::Pool& pool, const DescriptorParams& p,
 std::string formatSpread(const SpreadStats& s);
 
 // Squash constants fitted to a pool: with g = log(eps + raw), center = (p05(g) + p95(g)) / 2
-// and scale = (p95(g) - p05(g)) / (2 ln 9), so those percentiles map to 0.9 and 0.1. For halfcheetah
-// and ant the target speed is first set to the given quantile of segment mean forward speed.
+// and scale = (p95(g) - p05(g)) / (2 ln 9), so those percentiles map to 0.9 and 0.1. For
+// halfcheetah and ant the target speed is first set to the given quantile of segment mean forward
+// speed.
 DescriptorParams calibrate(const data::Pool& pool, DescriptorParams p, double speed_quantile);
+// The pool with every other segment only (parity 0: rows 0, 2, 4...; 1: rows 1, 3...), for
+// checking calibration on segments it was not fitted on.
+data::Pool everyOtherSegment(const data::Pool& pool, int parity);
 // The YAML text of one env's entry, for config/descriptors.yaml.
 std::string formatCalibration(const DescriptorParams& p);
 
