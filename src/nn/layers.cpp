@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "nn/gemm.h"
 #include "util/error.h"
 
 namespace prec::nn {
@@ -15,21 +16,17 @@ std::uint32_t dropThreshold(double p) {
 template <typename S>
 void linearForward(const ConstRefT<S>& W, const ConstVecRefT<S>& b, const ConstRefT<S>& X,
                    RefT<S> Y) {
-  Y.noalias() = W * X;
+  gemm<S>(W, false, X, false, Y);
   Y.colwise() += b;
 }
 
 template <typename S>
 void linearBackward(const ConstRefT<S>& W, const ConstRefT<S>& X, const ConstRefT<S>& dY,
                     RefT<S> dW, VecRefT<S> db, RefT<S>* dX, bool accumulate) {
-  if (accumulate) {
-    dW.noalias() += dY * X.transpose();
-    db.noalias() += dY.rowwise().sum();
-  } else {
-    dW.noalias() = dY * X.transpose();
-    db.noalias() = dY.rowwise().sum();
-  }
-  if (dX != nullptr) dX->noalias() = W.transpose() * dY;
+  gemm<S>(dY, false, X, true, dW, S(1), accumulate ? S(1) : S(0));
+  if (!accumulate) db.setZero();
+  for (Index j = 0; j < dY.cols(); ++j) db += dY.col(j);  // contiguous column sums
+  if (dX != nullptr) gemm<S>(W, true, dY, false, *dX);
 }
 
 template <typename S>

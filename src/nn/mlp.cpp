@@ -2,6 +2,7 @@
 
 #include <random>
 
+#include "nn/gemm.h"
 #include "nn/init.h"
 #include "nn/layers.h"
 #include "util/error.h"
@@ -75,16 +76,17 @@ Eigen::Map<const VectorT<S>> MlpT<S>::bias(int l) const {
 template <typename S>
 void MlpT<S>::reserve(Index batch, bool inputGrad) {
   if (batch > capacity_) {
+    // setZero touches the pages now, so the first training step is not the slow one.
     capacity_ = batch;
-    input_.resize(inputDim(), capacity_);
+    input_.setZero(inputDim(), capacity_);
     for (int l = 0; l < numLayers(); ++l) {
-      acts_[l].resize(config_.sizes[l + 1], capacity_);
-      if (l > 0 || deltaInput_) deltas_[l].resize(config_.sizes[l], capacity_);
+      acts_[l].setZero(config_.sizes[l + 1], capacity_);
+      if (l > 0 || deltaInput_) deltas_[l].setZero(config_.sizes[l], capacity_);
     }
   }
   if (inputGrad && !deltaInput_) {
     deltaInput_ = true;
-    deltas_[0].resize(inputDim(), capacity_);
+    deltas_[0].setZero(inputDim(), capacity_);
   }
 }
 
@@ -101,12 +103,12 @@ ConstRefT<S> MlpT<S>::forward(const ConstRefT<S>& x, bool training) {
   for (int l = 0; l < numLayers(); ++l) {
     const ConstRefT<S> prev = l == 0 ? input_.leftCols(n) : acts_[l - 1].leftCols(n);
     auto Y = acts_[l].leftCols(n);
-    Y.noalias() = weight(l) * prev;
     if (l + 1 < numLayers()) {
+      gemm<S>(weight(l), false, prev, false, Y);
       dropoutScale_ = biasReluDropout<S>(bias(l), Y, drop ? config_.dropout : 0.0,
                                          drop ? &dropoutRng_ : nullptr);
     } else {
-      Y.colwise() += bias(l);
+      linearForward<S>(weight(l), bias(l), prev, Y);
     }
   }
   return acts_.back().leftCols(n);
@@ -127,16 +129,10 @@ ConstRefT<S> MlpT<S>::backward(const ConstRefT<S>& dOut, bool inputGrad, bool ac
     const ConstRefT<S> X = l == 0 ? input_.leftCols(n) : acts_[l - 1].leftCols(n);
     Eigen::Map<MatrixT<S>> gW(grads_.data() + offsets_[l], config_.sizes[l + 1], config_.sizes[l]);
     Eigen::Map<VectorT<S>> gb(gW.data() + gW.size(), config_.sizes[l + 1]);
-    if (accumulate) {
-      gW.noalias() += dY * X.transpose();
-      gb.noalias() += dY.rowwise().sum();
-    } else {
-      gW.noalias() = dY * X.transpose();
-      gb.noalias() = dY.rowwise().sum();
-    }
-    if (l == 0 && !inputGrad) break;
-    auto dX = deltas_[l].leftCols(n);
-    dX.noalias() = weight(l).transpose() * dY;
+    const bool needDx = l > 0 || inputGrad;
+    RefT<S> dX = deltas_[l].leftCols(needDx ? n : 0);
+    linearBackward<S>(weight(l), X, dY, gW, gb, needDx ? &dX : nullptr, accumulate);
+    if (!needDx) break;
     if (l > 0) reluDropoutBackward<S>(acts_[l - 1].leftCols(n), dX, dropoutScale_);
     cur = dX.data();
     ld = deltas_[l].outerStride();
