@@ -159,16 +159,11 @@ class CollectorNode {
     for (const Ack& a : acks) {
       if (a.status != prec::data::AckStatus::kRejected) continue;
       if (a.reason_code == prec::data::kStoreFailure) {
-        store_failed_ = true;
-        last_store_error_ = a.reason;
         ROS_ERROR_THROTTLE(1.0, "collector: %s", a.reason.c_str());
       } else {
         ROS_WARN_THROTTLE(1.0, "collector: rejected label '%s': %s", a.label_id.c_str(),
                           a.reason.c_str());
       }
-    }
-    if (!acks.empty() && acks.back().reason_code != prec::data::kStoreFailure) {
-      store_failed_ = false;
     }
     return acks;
   }
@@ -209,9 +204,9 @@ class CollectorNode {
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     const auto n = collector_->counts();
-    if (store_failed_) {
+    if (!n.last_commit_ok) {
       stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "last commit failed");
-      stat.add("last store error", last_store_error_);
+      stat.add("last store error", n.last_error);
     } else if (n.rejected_total > 0) {
       stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "storing; some labels rejected");
     } else {
@@ -224,6 +219,7 @@ class CollectorNode {
     stat.add("rejected_total", n.rejected_total);
     stat.add("users", n.per_user.size());
     stat.add("batches", n.batches);
+    stat.add("commit_failures", n.commit_failures);
     stat.add("last_commit_ms", n.last_commit_seconds * 1e3);
     stat.add("pending", pending_.size());
     for (const auto& [reason, count] : n.rejects_by_reason) stat.add("rejects: " + reason, count);
@@ -238,8 +234,6 @@ class CollectorNode {
   ros::WallTimer batch_timer_, stats_timer_, diag_timer_;
   diagnostic_updater::Updater updater_;
   std::uint64_t last_stats_seen_ = ~std::uint64_t{0};
-  bool store_failed_ = false;
-  std::string last_store_error_;
 };
 
 }  // namespace

@@ -63,7 +63,11 @@ std::vector<Ack> Collector::ingest(const std::vector<CollectedLabel>& labels) {
         }
       }
       ++counts_.batches;
+      counts_.last_commit_ok = true;
     } catch (const Error& e) {
+      ++counts_.commit_failures;
+      counts_.last_commit_ok = false;
+      counts_.last_error = e.what();
       for (std::size_t idx : valid_index) {
         acks[idx].status = AckStatus::kRejected;
         acks[idx].reason_code = kStoreFailure;

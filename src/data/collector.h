@@ -15,12 +15,15 @@
 namespace prec::data {
 
 struct CollectorCounts {
-  std::uint64_t stored_total = 0;                 // labels in the store (including earlier runs)
-  std::uint64_t duplicates_total = 0;             // since this collector started
-  std::uint64_t rejected_total = 0;               // since this collector started
-  std::uint64_t batches = 0;                      // commits since start
-  double last_commit_seconds = 0;                 // wall time of the last commit
-  std::map<std::string, std::uint64_t> per_user;  // stored labels per user
+  std::uint64_t stored_total = 0;      // labels in the store (including earlier runs)
+  std::uint64_t duplicates_total = 0;  // since this collector started
+  std::uint64_t rejected_total = 0;    // since this collector started
+  std::uint64_t batches = 0;           // commits since start
+  double last_commit_seconds = 0;      // wall time of the last commit
+  std::uint64_t commit_failures = 0;   // commits that threw (nothing of those batches stored)
+  bool last_commit_ok = true;
+  std::string last_error;                                  // what the last failed commit said
+  std::map<std::string, std::uint64_t> per_user;           // stored labels per user
   std::map<std::string, std::uint64_t> rejects_by_reason;  // reason code -> count
 };
 

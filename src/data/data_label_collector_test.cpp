@@ -1,5 +1,6 @@
 // The ROS-free collector: one ack per label in order, counts by user and by reject reason.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <cmath>
 
@@ -55,6 +56,32 @@ TEST(Collector, RejectsDoNotTouchStoredLabels) {
   c.store().forEach([&](const CollectedLabel& l) { all.push_back(l); });
   ASSERT_EQ(all.size(), 1u);
   EXPECT_EQ(all[0].value, 0.0f);
+}
+
+// Another writer holds the database lock past the busy timeout (5 s): the commit fails, the
+// valid labels are acked rejected with code "store", and a resend after the lock is gone works.
+TEST(Collector, FailedCommitRejectsWithStoreCodeAndResendWorks) {
+  ScratchDir dir;
+  const std::string db = dir.file("labels.db");
+  Collector c(db, tinyRegistry());
+  c.ingest({validLabel("before")});
+  sqlite3* other = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &other), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(other, "BEGIN EXCLUSIVE", nullptr, nullptr, nullptr), SQLITE_OK);
+  auto acks = c.ingest({validLabel("x"), validLabel("y", "bad user")});
+  EXPECT_EQ(acks[0].status, AckStatus::kRejected);
+  EXPECT_EQ(acks[0].reason_code, kStoreFailure);
+  EXPECT_NE(acks[0].reason.find("resend"), std::string::npos) << acks[0].reason;
+  EXPECT_EQ(acks[1].reason_code, "user_id");
+  EXPECT_FALSE(c.counts().last_commit_ok);
+  EXPECT_EQ(c.counts().commit_failures, 1u);
+  EXPECT_EQ(c.counts().rejects_by_reason.at(kStoreFailure), 1u);
+  sqlite3_exec(other, "ROLLBACK", nullptr, nullptr, nullptr);
+  sqlite3_close(other);
+  EXPECT_EQ(c.ingest({validLabel("x")})[0].status, AckStatus::kStored);
+  EXPECT_TRUE(c.counts().last_commit_ok);
+  EXPECT_EQ(c.store().count(), 2u);
+  EXPECT_EQ(c.store().integrityCheck(), "ok");
 }
 
 TEST(Collector, CountsSurviveRestart) {
