@@ -73,7 +73,11 @@ TEST(LabelValidation, SegmentIdMustBeRegistered) {
     EXPECT_EQ(codeOf(validLabel("a", "u", bad)), "segment_id") << bad;
   }
   auto r = validateLabel(validLabel("a", "u", "6"), tinyRegistry());
-  EXPECT_NE(r->message.find("'6'"), std::string::npos) << r->message;
+  EXPECT_EQ(r->message,
+            "segment_id: '6' is not in the registered pool (ids \"0\"..\"5\" of 6 segments)");
+  auto empty = validateLabel(validLabel("a", "u", "0"), SegmentRegistry("hopper", 11, 3, 0, 50));
+  ASSERT_TRUE(empty.has_value());
+  EXPECT_NE(empty->message.find("has no segments"), std::string::npos) << empty->message;
 }
 
 TEST(LabelValidation, InlineSegmentReplacesSegmentId) {

@@ -107,10 +107,11 @@ std::optional<Rejection> validateLabel(const CollectedLabel& label,
   if (auto r = validateValue(label.value)) return r;
   if (label.has_segment) return validateInlineSegment(label.segment, registry);
   if (!registry.known(label.segment_id)) {
+    const std::uint64_t n = registry.segmentCount();
+    const std::string range = n == 0 ? std::string("it has no segments")
+                                     : msg("ids \"0\"..\"", n - 1, "\" of ", n, " segments");
     return reject("segment_id", msg("segment_id: ", quoted(label.segment_id),
-                                    " is not in the registered pool (ids \"0\"..\"",
-                                    registry.segmentCount() == 0 ? 0 : registry.segmentCount() - 1,
-                                    "\" of ", registry.segmentCount(), " segments)"));
+                                    " is not in the registered pool (", range, ")"));
   }
   return std::nullopt;
 }
