@@ -23,6 +23,15 @@ em:
   iterations: 8           # (E-step, M-step) rounds
   epochs_per_iteration: 3
   seed: 0
+  init: K-Means           # ours: clustering method giving the initial z (docs/learning.md)
+  empty_clusters: reassign  # ours: keep | reassign (docs/learning.md)
+baselines:                # ours: the seed gives no baseline settings (docs/learning.md)
+  kmeans_restarts: 10     # k-means++ restarts (scikit-learn n_init)
+  logreg_l2: 1.0          # W-K-Means (Axis): l2 on w (scikit-learn C = 1)
+  mlp_hidden: [64, 64]    # MLP baseline: per-user MLP on segment-mean SPR features
+  mlp_epochs: 200         # full-batch AdamW steps per user
+  mlp_lr: 1.0e-3
+  mlp_weight_decay: 1.0e-4
 iql:
   steps: 100000
   batch: 256
