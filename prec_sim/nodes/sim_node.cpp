@@ -85,13 +85,13 @@ class SimNode {
       c.clock = t;
       clock_pub_.publish(c);
     }
-    prec_msgs::Observation o;
+    prec_msgs::Observation& o = obs_msg_;  // reused: no allocation per step
     o.header.stamp = t;
-    o.env = e.name();
+    if (o.env != e.name()) o.env = e.name();
     o.episode = f.episode;
     o.step = f.step;
-    o.observation = toFloats(f.obs);
-    o.action = toFloats(f.action);
+    o.observation.assign(f.obs.data(), f.obs.data() + f.obs.size());
+    o.action.assign(f.action.data(), f.action.data() + f.action.size());
     o.reward = f.reward;
     o.terminated = f.terminated;
     o.truncated = f.truncated;
@@ -173,6 +173,7 @@ class SimNode {
     stat.add("achieved real_time_factor", rate.real_time_factor);
     stat.add("target real_time_factor", target);
     stat.add("steps per second", rate.steps_per_second);
+    stat.add("steps total", runner_->stepsTotal());
     stat.add("episode", f.episode);
     stat.add("step", f.step);
     stat.add("sim time", f.sim_time);
@@ -189,6 +190,7 @@ class SimNode {
   ros::WallTimer diag_timer_, tf_timer_;
   tf2_ros::TransformBroadcaster tf_;
   sensor_msgs::JointState joint_state_;
+  prec_msgs::Observation obs_msg_;
   std::vector<geometry_msgs::TransformStamped> transforms_;
   ros::Time last_tf_stamp_;
   double tf_rate_ = 50;

@@ -1,13 +1,23 @@
 #!/usr/bin/python3
-"""Prints sim_node's achieved rate from /diagnostics: the median over --samples messages
-(after skipping --skip start-up messages) of "steps per second" and the achieved real-time
-factor, as `steps_per_second RTF`. Used by scripts/bench.d/world."""
+"""Prints sim_node's achieved rate from /diagnostics, skipping --skip start-up messages:
+`wall_steps_per_second cpu_steps_per_second rtf`, where the wall rate and the real-time factor
+are medians over --samples 1-s windows and, with --pid, the CPU rate is the steps done per
+CPU second of that process (all its threads) over the same windows. Used by
+scripts/bench.d/world."""
 import argparse
+import os
 import statistics
 import sys
+import time
 
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray
+
+
+def cpu_seconds(pid):
+    with open("/proc/%d/stat" % pid) as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")  # utime + stime
 
 
 def main():
@@ -15,9 +25,10 @@ def main():
     ap.add_argument("--samples", type=int, default=5)
     ap.add_argument("--skip", type=int, default=2)
     ap.add_argument("--timeout", type=float, default=60.0)
+    ap.add_argument("--pid", type=int, default=0)
     args = ap.parse_args(rospy.myargv()[1:])
     rospy.init_node("sim_rate", anonymous=True)
-    rates, rtfs = [], []
+    rates, rtfs, marks = [], [], []  # marks: (steps total, cpu seconds) per window
     seen = [0]
 
     def on_diag(msg):
@@ -26,19 +37,26 @@ def main():
             if "steps per second" not in values:
                 continue
             seen[0] += 1
+            if seen[0] < args.skip:
+                continue
+            if args.pid:
+                marks.append((int(values["steps total"]), cpu_seconds(args.pid)))
             if seen[0] > args.skip:
                 rates.append(float(values["steps per second"]))
                 rtfs.append(float(values["achieved real_time_factor"]))
 
     rospy.Subscriber("/diagnostics", DiagnosticArray, on_diag)
-    deadline = rospy.Time.now().to_sec() + args.timeout
-    while len(rates) < args.samples and rospy.Time.now().to_sec() < deadline:
-        rospy.sleep(0.1)
+    deadline = time.time() + args.timeout  # wall time, whatever /use_sim_time says
+    while len(rates) < args.samples and time.time() < deadline and not rospy.is_shutdown():
+        time.sleep(0.1)
     if len(rates) < args.samples:
         print("sim_rate: only %d diagnostics samples within %.0f s" % (len(rates), args.timeout),
               file=sys.stderr)
         return 1
-    print("%.1f %.3f" % (statistics.median(rates), statistics.median(rtfs)))
+    cpu_rate = float("nan")
+    if len(marks) >= 2 and marks[-1][1] > marks[0][1]:
+        cpu_rate = (marks[-1][0] - marks[0][0]) / (marks[-1][1] - marks[0][1])
+    print("%.1f %.1f %.3f" % (statistics.median(rates), cpu_rate, statistics.median(rtfs)))
     return 0
 
 

@@ -127,6 +127,11 @@ SimFrame SimRunner::lastFrame() const {
   return last_;
 }
 
+std::uint64_t SimRunner::stepsTotal() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return steps_total_;
+}
+
 std::string SimRunner::lastRejection() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return last_rejection_;

@@ -67,6 +67,7 @@ class SimRunner {
   void inspect(const FrameCallback& fn);
   SimFrame lastFrame() const;
   std::uint64_t rejectedActions() const { return rejected_; }
+  std::uint64_t stepsTotal() const;  // steps since start, over all episodes
   std::string lastRejection() const;
   double realTimeFactorTarget() const { return options_.real_time_factor; }
   // Rates since the previous call (the diagnostics period).
