@@ -99,7 +99,8 @@ class ScriptedUsersNode {
     weights_pub_ = nh.advertise<prec_msgs::UserWeights>("user_weights", 1, true);
     publishWeights();
     if (p.transport == "service") {
-      submit_ = nh.serviceClient<prec_msgs::SubmitLabels>("submit_labels", true);
+      use_service_ = true;
+      submit_ = nh.serviceClient<prec_msgs::SubmitLabels>("submit_labels");
     } else if (p.transport == "topic") {
       labels_pub_ = nh.advertise<prec_msgs::PreferenceLabel>("labels", p.stream.window + 100);
       acks_sub_ = nh.subscribe("label_acks", 10000, &ScriptedUsersNode::onAck, this,
@@ -132,7 +133,7 @@ class ScriptedUsersNode {
 
   bool collectorReady() {
     if (!params_.wait_for_collector) return true;
-    if (submit_) return submit_.exists();
+    if (use_service_) return submit_.exists();
     return labels_pub_.getNumSubscribers() > 0 && acks_sub_.getNumPublishers() > 0;
   }
 
@@ -163,7 +164,7 @@ class ScriptedUsersNode {
     }
     const auto rows = stream_->due(ros::WallTime::now().toSec());
     if (rows.empty()) return;
-    if (submit_) return submitBatch(rows);
+    if (use_service_) return submitBatch(rows);
     for (std::size_t r : rows) labels_pub_.publish(toMsg(stream_->item(r)));
   }
 
@@ -172,7 +173,6 @@ class ScriptedUsersNode {
     for (std::size_t r : rows) srv.request.labels.push_back(toMsg(stream_->item(r)));
     if (!submit_.call(srv)) {  // unacked: the stream resends after resend_after
       ROS_WARN_THROTTLE(1.0, "scripted_users: submit_labels call failed, will resend");
-      submit_ = ros::NodeHandle().serviceClient<prec_msgs::SubmitLabels>("submit_labels", true);
       return;
     }
     for (const auto& a : srv.response.acks) settle(a);
@@ -209,6 +209,7 @@ class ScriptedUsersNode {
   ros::ServiceClient submit_;
   ros::WallTimer timer_, diag_timer_;
   diagnostic_updater::Updater updater_;
+  bool use_service_ = false;
   bool reported_done_ = false;
 };
 
