@@ -53,10 +53,12 @@ void BM_EmIteration(benchmark::State& state) {
   const double fwd = 2.0 * heads.head(0).member(0).macsPerSample();
   const double flops =
       members * (epochs * transitions * heads.trainFlopsPerStep() + double(kSegments) * kT * fwd);
-  state.counters["ns_per_labelled_transition"] = benchmark::Counter(
+  state.counters["time_per_labelled_transition"] = benchmark::Counter(
       transitions * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert,
       benchmark::Counter::kIs1000);
   state.counters["GFLOP_per_iter"] = flops / 1e9;
+  // Rates use the real time (UseRealTime); on a shared machine compare GFLOP_per_iter with the
+  // CPU time column instead (the bench runs single-threaded, OPENBLAS_NUM_THREADS=1).
   state.counters["GFLOPS"] = benchmark::Counter(
       flops * state.iterations(), benchmark::Counter::kIsRate, benchmark::Counter::kIs1000);
   state.counters["cache_MB"] = double(s.data.features.size()) * sizeof(float) / 1e6;
