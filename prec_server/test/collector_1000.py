@@ -16,6 +16,7 @@ import unittest
 import h5py
 import rospy
 import rostest
+from collector_test_util import remove_db, wait
 from prec_msgs.msg import CollectorStats, LabelAck, PreferenceLabel
 from prec_msgs.srv import ExportLabels, SubmitLabels
 
@@ -101,9 +102,7 @@ class Collector1000(unittest.TestCase):
 
     @classmethod
     def tearDownClass(cls):
-        for suffix in ("", "-wal", "-shm"):
-            if os.path.exists(cls.db + suffix):
-                os.remove(cls.db + suffix)
+        remove_db(cls.db)
 
     def test_1_topic_stream(self):
         # The ack publisher must be connected to us before we send, or early acks are lost.
@@ -188,14 +187,6 @@ class Collector1000(unittest.TestCase):
             self.assertIn("'xml'", r.message)
         # The node kept running after the bad request and still serves.
         self.assertEqual(submit([label("svc-3", "svc_user")]).acks[0].status, STORED)
-
-
-def wait(cond, timeout, what):
-    deadline = time.time() + timeout
-    while not cond():
-        if time.time() > deadline or rospy.is_shutdown():
-            raise AssertionError("timed out after %ss waiting for %s" % (timeout, what))
-        time.sleep(0.05)
 
 
 if __name__ == "__main__":

@@ -6,11 +6,11 @@ import os
 import sqlite3
 import subprocess
 import sys
-import time
 import unittest
 
 import rospy
 import rostest
+from collector_test_util import remove_db, wait
 from prec_msgs.msg import CollectorStats
 
 BAG = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "test", "fixtures",
@@ -29,9 +29,7 @@ class CollectorBag(unittest.TestCase):
         self.stats = m
 
     def tearDown(self):
-        for suffix in ("", "-wal", "-shm"):
-            if os.path.exists(self.db + suffix):
-                os.remove(self.db + suffix)
+        remove_db(self.db)
 
     def seen(self):
         s = self.stats
@@ -61,14 +59,6 @@ class CollectorBag(unittest.TestCase):
         self.assertEqual(self.stats.duplicates_total, 5 + 65)
         with sqlite3.connect(self.db) as db:
             self.assertEqual(db.execute("SELECT COUNT(*) FROM labels").fetchone()[0], 60)
-
-
-def wait(cond, timeout, what):
-    deadline = time.time() + timeout
-    while not cond():
-        if time.time() > deadline or rospy.is_shutdown():
-            raise AssertionError("timed out after %ss waiting for %s" % (timeout, what))
-        time.sleep(0.05)
 
 
 if __name__ == "__main__":

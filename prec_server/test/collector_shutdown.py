@@ -12,6 +12,7 @@ import unittest
 
 import rospy
 import rostest
+from collector_test_util import wait
 from prec_msgs.msg import CollectorStats, LabelAck, PreferenceLabel
 
 POOL = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "test", "fixtures",
@@ -49,14 +50,6 @@ class CollectorShutdown(unittest.TestCase):
                 self.assertEqual(c.execute("SELECT COUNT(*) FROM labels").fetchone()[0], 10)
             wait(lambda: len(acks) == 10, 5, "acks of the flushed batch")
             self.assertTrue(all(a.status == LabelAck.STORED for a in acks))
-
-
-def wait(cond, timeout, what):
-    deadline = time.time() + timeout
-    while not cond():
-        if time.time() > deadline or rospy.is_shutdown():
-            raise AssertionError("timed out after %ss waiting for %s" % (timeout, what))
-        time.sleep(0.05)
 
 
 if __name__ == "__main__":

@@ -69,26 +69,27 @@ LabelSet labelSetFromStore(const LabelStore& store, std::uint64_t* skipped_inlin
   set.meta.noise_level = 0;
   set.meta.seed = 0;
   std::uint64_t skipped = 0;
-  // Sorted user ids, so the same store always exports the same file.
-  std::map<std::string, std::int32_t> user_row;
-  store.forEach([&](const CollectedLabel& l) {
-    if (!l.has_segment) user_row.emplace(l.user_id, 0);
-  });
-  for (auto& [user, row] : user_row) {
-    row = static_cast<std::int32_t>(set.user_ids.size());
-    set.user_ids.push_back(user);
-  }
+  std::vector<std::string> label_user;  // user of each exported label, mapped to a row below
   store.forEach([&](const CollectedLabel& l) {
     if (l.has_segment) {
       ++skipped;
       return;
     }
-    set.user.push_back(user_row.at(l.user_id));
+    label_user.push_back(l.user_id);
     // Stored ids were validated as canonical pool rows.
     set.segment.push_back(static_cast<std::int64_t>(std::stoll(l.segment_id)));
     set.value.push_back(l.value);
     set.weight.push_back(1.0f);
   });
+  // Sorted user ids, so the same store always exports the same file.
+  std::map<std::string, std::int32_t> user_row;
+  for (const std::string& u : label_user) user_row.emplace(u, 0);
+  for (auto& [user, row] : user_row) {
+    row = static_cast<std::int32_t>(set.user_ids.size());
+    set.user_ids.push_back(user);
+  }
+  set.user.reserve(label_user.size());
+  for (const std::string& u : label_user) set.user.push_back(user_row.at(u));
   if (skipped_inline) *skipped_inline = skipped;
   return set;
 }
