@@ -47,6 +47,20 @@ void BM_EnvStep(benchmark::State& state, const char* name) {
   state.SetItemsProcessed(state.iterations());
 }
 
+// What sim_node does when no action arrives: the zero action held, a reset at each episode
+// end (the in-process reference of the node benchmark in scripts/bench.d/world).
+void BM_EnvStepHeld(benchmark::State& state, const char* name) {
+  auto env = makeEnv(name);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(env->actDim());
+  std::uint64_t seed = kSeed;
+  env->reset(seed);
+  for (auto _ : state) {
+    const StepResult r = env->step(zero);
+    if (r.terminated || r.truncated) env->reset(++seed);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 void BM_RawMjStep(benchmark::State& state, const char* name) {
   auto env = makeEnv(name);  // only for the compiled model, its first state and frame skip
   env->reset(kSeed);
@@ -71,6 +85,10 @@ void BM_RawMjStep(benchmark::State& state, const char* name) {
   state.SetItemsProcessed(state.iterations());
 }
 
+BENCHMARK_CAPTURE(BM_EnvStepHeld, hopper, "hopper");
+BENCHMARK_CAPTURE(BM_EnvStepHeld, walker2d, "walker2d");
+BENCHMARK_CAPTURE(BM_EnvStepHeld, halfcheetah, "halfcheetah");
+BENCHMARK_CAPTURE(BM_EnvStepHeld, ant, "ant");
 BENCHMARK_CAPTURE(BM_EnvStep, hopper, "hopper");
 BENCHMARK_CAPTURE(BM_RawMjStep, hopper, "hopper");
 BENCHMARK_CAPTURE(BM_EnvStep, walker2d, "walker2d");
