@@ -6,9 +6,9 @@ descriptors:
   eps: 1.0e-3
   hopper:
     rate_tau: 0.03
-    energy: {center: -0.57431, scale: 0.47858}
-    posture: {center: -2.6227, scale: 0.29531}
-    gait: {center: -3.3601, scale: 0.36826}
+    energy: {center: -1.2708, scale: 0.64689}
+    posture: {center: -2.9873, scale: 0.40704}
+    gait: {center: -3.2617, scale: 0.46912}
   walker2d:
     rate_tau: 0.03
     energy: {center: 0.10376, scale: 0.40593}
@@ -16,10 +16,10 @@ descriptors:
     gait: {center: -2.4297, scale: 0.22962}
   halfcheetah:
     rate_tau: 0.1
-    target_speed: 0.68499
-    posture: {center: -0.23885, scale: 0.61087}
-    direction: {center: -0.90705, scale: 0.36702}
-    speed: {center: -0.11513, scale: 0.12056}
+    target_speed: 1.7838
+    posture: {center: -0.31465, scale: 0.64427}
+    direction: {center: -1.693, scale: 0.73007}
+    speed: {center: 0.19642, scale: 0.2512}
   ant:
     rate_tau: 0.1
     target_speed: 0.41445
