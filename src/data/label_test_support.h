@@ -4,6 +4,7 @@
 #include <stdlib.h>
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #include "data/collected_label.h"
@@ -15,7 +16,8 @@ class ScratchDir {
  public:
   ScratchDir() {
     std::string templ = (std::filesystem::temp_directory_path() / "prec_label_XXXXXX").string();
-    path_ = mkdtemp(templ.data());
+    if (mkdtemp(templ.data()) == nullptr) throw std::runtime_error("mkdtemp failed: " + templ);
+    path_ = templ;
   }
   ~ScratchDir() { std::filesystem::remove_all(path_); }
   std::string file(const std::string& name) const { return (path_ / name).string(); }
