@@ -1,5 +1,6 @@
 #include "nn/mlp.h"
 
+#include <algorithm>
 #include <random>
 
 #include "nn/gemm.h"
@@ -44,7 +45,13 @@ MlpT<S>::MlpT(const MlpConfig& config, std::uint64_t seed) : config_(config) {
   for (int l = 0; l < numLayers(); ++l)
     orthogonalInit<S>(weight(l), l + 1 < numLayers() ? config_.hiddenGain : config_.outputGain,
                       rng);
-  dropoutRng_.seed(deriveSeed(seed, 0xD0));
+  setDropoutSeed(deriveSeed(seed, 0xD0));
+}
+
+template <typename S>
+void MlpT<S>::setDropoutSeed(std::uint64_t seed) {
+  dropoutRngs_.assign(std::max(0, numLayers() - 1), SplitMix64());
+  for (std::size_t l = 0; l < dropoutRngs_.size(); ++l) dropoutRngs_[l].seed(deriveSeed(seed, l));
 }
 
 template <typename S>
@@ -100,15 +107,21 @@ ConstRefT<S> MlpT<S>::forward(const ConstRefT<S>& x, bool training) {
   input_.leftCols(n) = x;
   const bool drop = training && config_.dropout > 0.0;
   dropoutScale_ = S(1);
-  for (int l = 0; l < numLayers(); ++l) {
-    const ConstRefT<S> prev = l == 0 ? input_.leftCols(n) : acts_[l - 1].leftCols(n);
-    auto Y = acts_[l].leftCols(n);
-    if (l + 1 < numLayers()) {
-      gemm<S>(weight(l), false, prev, false, Y);
-      dropoutScale_ = biasReluDropout<S>(bias(l), Y, drop ? config_.dropout : 0.0,
-                                         drop ? &dropoutRng_ : nullptr);
-    } else {
-      linearForward<S>(weight(l), bias(l), prev, Y);
+  // Depth-first over column chunks: a chunk's activations are still in cache when the
+  // epilogue and the next layer read them. Each hidden layer has its own dropout stream,
+  // advancing column by column, so the masks do not depend on the chunk size.
+  for (Index c0 = 0; c0 < n; c0 += chunk_) {
+    const Index nc = std::min(chunk_, n - c0);
+    for (int l = 0; l < numLayers(); ++l) {
+      const ConstRefT<S> prev = (l == 0 ? input_ : acts_[l - 1]).middleCols(c0, nc);
+      auto Y = acts_[l].middleCols(c0, nc);
+      if (l + 1 < numLayers()) {
+        gemm<S>(weight(l), false, prev, false, Y);
+        dropoutScale_ = biasReluDropout<S>(bias(l), Y, drop ? config_.dropout : 0.0,
+                                           drop ? &dropoutRngs_[l] : nullptr);
+      } else {
+        linearForward<S>(weight(l), bias(l), prev, Y);
+      }
     }
   }
   return acts_.back().leftCols(n);
@@ -121,21 +134,26 @@ ConstRefT<S> MlpT<S>::backward(const ConstRefT<S>& dOut, bool inputGrad, bool ac
     throw Error(msg("mlp backward: dOut is ", dOut.rows(), "x", dOut.cols(),
                     ", the last forward produced ", outputDim(), "x", n));
   if (inputGrad) reserve(n, true);
-  const S* cur = dOut.data();
-  Index ld = dOut.outerStride();
-  for (int l = numLayers() - 1; l >= 0; --l) {
-    using CMap = Eigen::Map<const MatrixT<S>, 0, Eigen::OuterStride<>>;
-    const CMap dY(cur, config_.sizes[l + 1], n, Eigen::OuterStride<>(ld));
-    const ConstRefT<S> X = l == 0 ? input_.leftCols(n) : acts_[l - 1].leftCols(n);
-    Eigen::Map<MatrixT<S>> gW(grads_.data() + offsets_[l], config_.sizes[l + 1], config_.sizes[l]);
-    Eigen::Map<VectorT<S>> gb(gW.data() + gW.size(), config_.sizes[l + 1]);
-    const bool needDx = l > 0 || inputGrad;
-    RefT<S> dX = deltas_[l].leftCols(needDx ? n : 0);
-    linearBackward<S>(weight(l), X, dY, gW, gb, needDx ? &dX : nullptr, accumulate);
-    if (!needDx) break;
-    if (l > 0) reluDropoutBackward<S>(acts_[l - 1].leftCols(n), dX, dropoutScale_);
-    cur = dX.data();
-    ld = deltas_[l].outerStride();
+  using CMap = Eigen::Map<const MatrixT<S>, 0, Eigen::OuterStride<>>;
+  for (Index c0 = 0; c0 < n; c0 += chunk_) {
+    const Index nc = std::min(chunk_, n - c0);
+    const bool add = accumulate || c0 > 0;  // later chunks add to the first chunk's gradients
+    const S* cur = dOut.data() + c0 * dOut.outerStride();
+    Index ld = dOut.outerStride();
+    for (int l = numLayers() - 1; l >= 0; --l) {
+      const CMap dY(cur, config_.sizes[l + 1], nc, Eigen::OuterStride<>(ld));
+      const ConstRefT<S> X = (l == 0 ? input_ : acts_[l - 1]).middleCols(c0, nc);
+      Eigen::Map<MatrixT<S>> gW(grads_.data() + offsets_[l], config_.sizes[l + 1],
+                                config_.sizes[l]);
+      Eigen::Map<VectorT<S>> gb(gW.data() + gW.size(), config_.sizes[l + 1]);
+      const bool needDx = l > 0 || inputGrad;
+      RefT<S> dX = deltas_[l].middleCols(needDx ? c0 : 0, needDx ? nc : 0);
+      linearBackward<S>(weight(l), X, dY, gW, gb, needDx ? &dX : nullptr, add);
+      if (!needDx) break;
+      if (l > 0) reluDropoutBackward<S>(acts_[l - 1].middleCols(c0, nc), dX, dropoutScale_);
+      cur = dX.data();
+      ld = deltas_[l].outerStride();
+    }
   }
   if (!inputGrad) return deltas_.back().leftCols(0);
   return deltas_[0].leftCols(n);

@@ -53,8 +53,13 @@ class MlpT {
   ConstRefT<S> backward(const ConstRefT<S>& dOut, bool inputGrad = false, bool accumulate = false);
   void zeroGrads() { grads_.setZero(); }
 
+  // Columns per depth-first pass of forward/backward (results do not depend on it beyond
+  // float summation order of the bias gradient; the default keeps a chunk's activations in L2).
+  void setChunk(Index columns) { chunk_ = columns > 0 ? columns : kDefaultChunk; }
+  Index chunk() const { return chunk_; }
+
   // Reseeds the dropout stream (the constructor seeds it from its seed).
-  void setDropoutSeed(std::uint64_t seed) { dropoutRng_.seed(seed); }
+  void setDropoutSeed(std::uint64_t seed);
 
   // Config + parameters (as float32) into a payload, and back.
   void write(ByteWriter& out) const;
@@ -67,12 +72,14 @@ class MlpT {
   MlpConfig config_;
   std::vector<Index> offsets_;  // start of layer l's W in params_
   VectorT<S> params_, grads_;
-  SplitMix64 dropoutRng_;
+  std::vector<SplitMix64> dropoutRngs_;  // one stream per hidden layer
   // Workspaces: input copy, each layer's output, each layer's input gradient.
   MatrixT<S> input_;
   std::vector<MatrixT<S>> acts_, deltas_;
   Index capacity_ = 0;
   bool deltaInput_ = false;
+  static constexpr Index kDefaultChunk = 1024;
+  Index chunk_ = kDefaultChunk;
   Index batch_ = 0;        // columns of the last forward
   S dropoutScale_ = S(1);  // the scale the last forward applied (1 without dropout)
 };

@@ -23,6 +23,12 @@ Eigen::VectorXd flat(const Md& m) {
   return Eigen::Map<const Eigen::VectorXd>(m.data(), m.size());
 }
 
+// Biases start at 0, so a unit whose inputs are all dropped sits exactly on the ReLU kink,
+// where finite differences are meaningless. Random biases move every unit off it.
+void randomBiases(MlpT<double>& net) {
+  for (int l = 0; l < net.numLayers(); ++l) net.bias(l).setRandom();
+}
+
 // L = mse(net(x), target) with the dropout mask fixed by `maskSeed`.
 template <typename Net>
 double lossOf(Net& net, const Md& x, const Md& target, std::uint64_t maskSeed, Md* dOut) {
@@ -41,6 +47,7 @@ double lossOf(Net& net, const Md& x, const Md& target, std::uint64_t maskSeed, M
 TEST(NnMlp, ParameterAndInputGradientsMatchFiniteDifferences) {
   MlpT<double> net(kConfig, 5);
   std::srand(21);
+  randomBiases(net);
   const Md x = Md::Random(4, 6), target = Md::Random(3, 6);
   Md dOut;
   lossOf(net, x, target, 99, &dOut);
@@ -68,9 +75,25 @@ TEST(NnMlp, ParameterAndInputGradientsMatchFiniteDifferences) {
   EXPECT_LT((net.grads() - 2 * analytic).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+TEST(NnMlp, ChunkedPassesEqualOnePass) {
+  MlpT<double> one(kConfig, 6), chunked = one;
+  chunked.setChunk(3);  // 10 columns: chunks of 3, 3, 3, 1
+  std::srand(23);
+  const Md x = Md::Random(4, 10), target = Md::Random(3, 10);
+  Md d1, d2;
+  const double l1 = lossOf(one, x, target, 5, &d1), l2 = lossOf(chunked, x, target, 5, &d2);
+  EXPECT_NEAR(l1, l2, 1e-14);  // same dropout masks, same outputs
+  const Md g1 = one.backward(d1, true), g2 = chunked.backward(d2, true);
+  EXPECT_LT((g1 - g2).cwiseAbs().maxCoeff(), 1e-13);
+  EXPECT_LT((one.grads() - chunked.grads()).cwiseAbs().maxCoeff(), 1e-13);
+  chunked.backward(d2, false, true);  // accumulate across chunks on top of a previous gradient
+  EXPECT_LT((2 * one.grads() - chunked.grads()).cwiseAbs().maxCoeff(), 1e-13);
+}
+
 TEST(NnMlp, EnsembleGradientsMatchFiniteDifferences) {
   EnsembleT<double> ens(kConfig, 3, 8);
   std::srand(22);
+  for (int m = 0; m < ens.size(); ++m) randomBiases(ens.member(m));
   const Md x = Md::Random(4, 5), target = Md::Random(3, 5);
   Md dOut;
   lossOf(ens, x, target, 50, &dOut);
