@@ -224,8 +224,11 @@ TEST(LeakyEm, ReassignKeepsEveryClusterServed) {
   em.nu = 0.0;
   RewardHeads heads(hc, s.data.featureDim(), 4, 2);
   const LeakyEmResult r = runLeakyEm(s.data, heads, std::vector<int>(10, 0), em);
-  for (const ElboRecord& rec : r.elbo_log)
-    if (rec.phase == "E") EXPECT_EQ(rec.non_empty, 4) << "iteration " << rec.iteration;
+  for (const ElboRecord& rec : r.elbo_log) {
+    if (rec.phase == "E") {
+      EXPECT_EQ(rec.non_empty, 4) << "iteration " << rec.iteration;
+    }
+  }
 }
 
 TEST(LeakyEm, ConfigFromYaml) {
