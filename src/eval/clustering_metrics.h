@@ -3,6 +3,8 @@
 // silhouette_score and calinski_harabasz_score. Only the distinct labels actually used
 // count as clusters (an empty cluster of a K-way method is not a cluster here); both
 // metrics need 2 <= #clusters <= n - 1 and throw prec::Error otherwise.
+#include "util/eigen_warnings.h"  // before any Eigen header
+
 #include <Eigen/Dense>
 #include <vector>
 

@@ -3,7 +3,7 @@
 // is one GEMM (W · X) over the whole batch. Everything is templated on the scalar so the
 // tests can run the same code in double precision; production code uses float.
 // clang-format off
-#include "nn/eigen_warnings.h"  // before any Eigen header
+#include "util/eigen_warnings.h"  // before any Eigen header
 // clang-format on
 #include <Eigen/Core>
 #include <cstdint>
