@@ -9,6 +9,7 @@
 #include "eval/clustering_experiment.h"
 #include "learning/baselines/clustering_method.h"
 #include "users/preference_dists.h"
+#include "util/config.h"
 #include "util/error.h"
 
 namespace prec::cli {
@@ -61,7 +62,7 @@ int runEval(const std::vector<std::string>& args) {
   const std::string methods = f.get("methods", "all");
   spec.methods = methods == "all" ? learning::clusteringMethodNames() : split(methods);
   spec.config_path = f.get("config", std::string(PREC_SOURCE_DIR) + "/config/paper.yaml");
-  spec.config = eval::loadMergedConfig(spec.config_path);
+  spec.config = loadMergedConfig(spec.config_path);
   spec.pool_pattern = f.get("pools", std::string(PREC_SOURCE_DIR) + "/data/pools/{env}.h5");
   spec.out_dir = f.get("out", "results/clustering");
   spec.noise_level = static_cast<int>(f.getInt("noise", 0));

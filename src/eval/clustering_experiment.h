@@ -47,8 +47,4 @@ std::string table1Markdown(const std::vector<RunScore>& runs,
 std::string perEnvMarkdown(const std::vector<RunScore>& runs,
                            const std::vector<std::string>& methods, const std::vector<int>& ks);
 
-// Loads a YAML config; a top-level `base: other.yaml` (relative to the file) is loaded first
-// and this file's maps are merged over it, key by key.
-YAML::Node loadMergedConfig(const std::string& path);
-
 }  // namespace prec::eval

@@ -1,8 +1,5 @@
-// The clustering tables: means, the Wilcoxon bold rule, non-empty counts; and config merging.
+// The clustering tables: means, the Wilcoxon bold rule, non-empty counts.
 #include <gtest/gtest.h>
-
-#include <filesystem>
-#include <fstream>
 
 #include "eval/clustering_experiment.h"
 
@@ -35,18 +32,6 @@ TEST(ClusteringTables, BestAndIndistinguishableAreBold) {
   EXPECT_NE(t.find("| A | **"), std::string::npos) << t;
   EXPECT_NE(t.find("| B | **"), std::string::npos) << t;
   EXPECT_NE(perEnvMarkdown(mixed, {"A", "B"}, {2}).find("### hopper"), std::string::npos);
-}
-
-TEST(ClusteringTables, MergedConfigOverridesBaseKeyByKey) {
-  const auto dir = std::filesystem::temp_directory_path() / "prec_eval_cfg_test";
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir / "base.yaml") << "em: {nu: 0.05, iterations: 8}\ndata: {users: 30}\n";
-  std::ofstream(dir / "over.yaml") << "base: base.yaml\nem: {iterations: 2}\n";
-  const YAML::Node c = loadMergedConfig((dir / "over.yaml").string());
-  EXPECT_EQ(c["em"]["iterations"].as<int>(), 2);
-  EXPECT_EQ(c["em"]["nu"].as<double>(), 0.05);
-  EXPECT_EQ(c["data"]["users"].as<int>(), 30);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -128,6 +128,16 @@ TEST(LearningSpr, ConfigFromPaperYamlAndBadValues) {
   EXPECT_DOUBLE_EQ(c.lr, 3e-4);
   EXPECT_DOUBLE_EQ(c.weightDecay, 1e-4);
   EXPECT_DOUBLE_EQ(c.dropout, 0.1);
+  // ci.yaml overrides two keys over paper.yaml through `base:`; the rest is inherited.
+  const SprConfig ci = loadSprConfig(std::string(PREC_SOURCE_DIR) + "/config/ci.yaml");
+  EXPECT_EQ(ci.epochs, 2);
+  EXPECT_EQ(ci.batch, 256);
+  EXPECT_EQ(ci.hidden, (std::vector<int>{256, 256}));
+  // A config with no spr: section of its own takes the whole section from its base.
+  const std::string inherit = testing::TempDir() + "prec_spr_base_" + std::to_string(::getpid());
+  std::ofstream(inherit) << "base: " << PREC_SOURCE_DIR << "/config/paper.yaml\n";
+  EXPECT_EQ(loadSprConfig(inherit).epochs, 20);
+  std::remove(inherit.c_str());
   const std::string path = testing::TempDir() + "prec_spr_bad_" + std::to_string(::getpid());
   std::ofstream(path) << "spr:\n  batch: 0\n";
   try {

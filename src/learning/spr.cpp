@@ -9,6 +9,7 @@
 #include "data/pool.h"
 #include "nn/losses.h"
 #include "nn/rng.h"
+#include "util/config.h"
 #include "util/error.h"
 
 namespace prec::learning {
@@ -55,12 +56,7 @@ void SprConfig::validate() const {
 }
 
 SprConfig loadSprConfig(const std::string& yamlPath) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yamlPath);
-  } catch (const std::exception& e) {
-    throw Error(msg("spr config: cannot read ", yamlPath, ": ", e.what()));
-  }
+  const YAML::Node root = loadMergedConfig(yamlPath);  // honours `base:`, like every config
   const YAML::Node n = root["spr"];
   if (!n) throw Error(msg(yamlPath, " has no spr: section"));
   SprConfig c;
