@@ -33,7 +33,12 @@ void SimRunner::start() {
 }
 
 void SimRunner::stop() {
-  stopping_ = true;
+  {
+    // Set under the mutex: otherwise the thread can test the wait predicate, miss this
+    // notify, and then block forever (a lost wake-up that hung a test run).
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
   wake_.notify_all();
   if (thread_.joinable()) thread_.join();
 }
@@ -113,7 +118,10 @@ SimFrame SimRunner::stepBlocking(std::uint32_t n, std::uint32_t* steps_done) {
 }
 
 void SimRunner::setPaused(bool paused) {
-  paused_ = paused;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);  // see stop(): no lost wake-up
+    paused_ = paused;
+  }
   wake_.notify_all();
 }
 
