@@ -21,7 +21,9 @@ build: deps
 test: build
 	@rm -rf $(BUILD)/test_results
 	$(ROS_ENV) source $(DEVEL)/setup.bash; $(CATKIN) -j$(JOBS) tests
-	-$(ROS_ENV) source $(DEVEL)/setup.bash; $(CATKIN) -j1 run_tests
+	@# run_tests has no per-test timeout: bound the whole run so a hang fails fast, not at CI's limit.
+	-$(ROS_ENV) source $(DEVEL)/setup.bash; timeout 1800 $(CATKIN) -j1 run_tests; \
+	  if [ $$? -eq 124 ]; then echo "make test: run_tests timed out after 1800 s (a hung test)"; touch $(BUILD)/test_results/TIMED_OUT; fi
 	@$(ROS_ENV) bash scripts/test-summary $(BUILD)/test_results
 
 demo: build
