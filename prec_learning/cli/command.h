@@ -3,6 +3,7 @@
 //   static const bool kRegistered = prec::cli::registerCommand({"pool", "summary", &runPool});
 // The command receives the arguments after its name (argv[0] is the command name).
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@ struct Command {
   std::string name;
   std::string summary;
   CommandFn run;
+  const char* usage = nullptr;  // printed for --help / -h; the summary when unset
 };
 
 bool registerCommand(const Command& command);
@@ -29,10 +31,14 @@ class Flags {
   long long getInt(const std::string& key, long long fallback) const;
   double getDouble(const std::string& key, double fallback) const;
   const std::vector<std::string>& positional() const { return positional_; }
+  // Throws prec::Error naming the first flag no get/has/require call asked for (a typo, or a
+  // flag of another command), so a mistyped flag never silently runs with defaults.
+  void rejectUnknown() const;
 
  private:
   std::map<std::string, std::string> values_;
   std::vector<std::string> positional_;
+  mutable std::set<std::string> asked_;
 };
 
 }  // namespace prec::cli

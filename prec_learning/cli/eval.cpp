@@ -66,6 +66,7 @@ int runEval(const std::vector<std::string>& args) {
   spec.pool_pattern = f.get("pools", std::string(PREC_SOURCE_DIR) + "/data/pools/{env}.h5");
   spec.out_dir = f.get("out", "results/clustering");
   spec.noise_level = static_cast<int>(f.getInt("noise", 0));
+  f.rejectUnknown();
   for (const auto& m : spec.methods) learning::makeClusteringMethod(m, spec.config);  // names
 
   const auto runs = eval::runClusteringExperiment(spec);
@@ -79,7 +80,7 @@ int runEval(const std::vector<std::string>& args) {
 }
 
 const bool kRegistered = registerCommand(
-    {"eval", "clustering experiment: the seed's Table 1 (eval clustering)", &runEval});
+    {"eval", "clustering experiment: the seed's Table 1 (eval clustering)", &runEval, kUsage});
 
 }  // namespace
 }  // namespace prec::cli

@@ -53,8 +53,8 @@ int runLabels(const std::vector<std::string>& args) {
   return 2;
 }
 
-const bool kRegistered =
-    registerCommand({"labels", "export or count the collector's stored labels", &runLabels});
+const bool kRegistered = registerCommand(
+    {"labels", "export or count the collector's stored labels", &runLabels, kUsage});
 
 }  // namespace
 }  // namespace prec::cli

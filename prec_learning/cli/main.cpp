@@ -17,7 +17,9 @@ bool registerCommand(const Command& command) {
   return true;
 }
 
-const std::map<std::string, Command>& commands() { return registry(); }
+const std::map<std::string, Command>& commands() {
+  return registry();
+}
 
 Flags::Flags(const std::vector<std::string>& args, std::size_t first) {
   for (std::size_t i = first; i < args.size(); ++i) {
@@ -38,14 +40,19 @@ Flags::Flags(const std::vector<std::string>& args, std::size_t first) {
   }
 }
 
-bool Flags::has(const std::string& key) const { return values_.count(key) > 0; }
+bool Flags::has(const std::string& key) const {
+  asked_.insert(key);
+  return values_.count(key) > 0;
+}
 
 std::string Flags::get(const std::string& key, const std::string& fallback) const {
+  asked_.insert(key);
   auto it = values_.find(key);
   return it == values_.end() ? fallback : it->second;
 }
 
 std::string Flags::require(const std::string& key) const {
+  asked_.insert(key);
   auto it = values_.find(key);
   if (it == values_.end()) throw Error(msg("missing required flag --", key));
   return it->second;
@@ -77,9 +84,20 @@ double Flags::getDouble(const std::string& key, double fallback) const {
   }
 }
 
+void Flags::rejectUnknown() const {
+  for (const auto& [key, value] : values_)
+    if (!asked_.count(key)) throw Error(msg("unknown flag --", key, " (value '", value, "')"));
+}
+
 }  // namespace prec::cli
 
 namespace {
+bool asksForHelp(int argc, char** argv) {
+  for (int i = 2; i < argc; ++i)
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") return true;
+  return false;
+}
+
 void usage() {
   std::fprintf(stderr, "usage: prec <command> [args]\n\ncommands:\n");
   for (const auto& [name, cmd] : prec::cli::commands())
@@ -98,6 +116,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "prec: unknown command '%s'\n", argv[1]);
     usage();
     return 2;
+  }
+  if (asksForHelp(argc, argv)) {
+    const prec::cli::Command& cmd = it->second;
+    std::fprintf(stderr, "%s", cmd.usage ? cmd.usage : (cmd.summary + "\n").c_str());
+    return 0;
   }
   std::vector<std::string> args(argv + 1, argv + argc);
   try {

@@ -65,7 +65,7 @@ int runSpr(const std::vector<std::string>& args) {
 }
 
 const bool kRegistered = registerCommand(
-    {"spr", "pretrain the SPR encoder on a pool (loss curve, encoder file)", &runSpr});
+    {"spr", "pretrain the SPR encoder on a pool (loss curve, encoder file)", &runSpr, kUsage});
 
 }  // namespace
 }  // namespace prec::cli

@@ -200,7 +200,7 @@ int runUsers(const std::vector<std::string>& args) {
 }
 
 const bool kRegistered = registerCommand(
-    {"users", "scripted users: sample label files, noise rates, descriptors", &runUsers});
+    {"users", "scripted users: sample label files, noise rates, descriptors", &runUsers, kUsage});
 
 }  // namespace
 }  // namespace prec::cli
