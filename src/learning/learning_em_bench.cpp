@@ -1,10 +1,31 @@
 // One leaky-EM iteration (E-step + epochs_per_iteration epochs of every head, K = 3, the
 // seed's head sizes) at N users x 50 labels on synthetic 128-d features, against the FLOP
-// bound (counted FLOPs / measured GEMM peak of this machine, BM_GemmPeak below).
-// Labels point into a pool-sized set of segments (2,000 x 50 steps), as real labels do, so
-// the feature cache stays bounded by the pool: its bytes are reported as a counter.
-//   args: {users, epochs per iteration}
+// bound: counted FLOPs / the GEMM peak of this machine measured in the same process
+// (BM_GemmPeak, a 256^3 sgemm through the same BLAS, per CPU second).
+//   args: {users, epochs per iteration, distinct}
+//   distinct = 1: one cached segment per label (N x 50 segments x 50 steps x 128 floats: at
+//                 N = 3,000 the 7.5M x 128 floats = 3.84 GB); the E-step then runs
+//                 over all of them. The content of label m's segment is a copy of a segment
+//                 of the 2,000-segment synthetic pool (the labels stay consistent), but every
+//                 label owns its own columns, so memory and traffic are those of 7.5M rows.
+//   distinct = 0: labels index a pool-sized cache of 2,000 segments (as real labels do).
+// All times are CPU seconds of this process (OPENBLAS_NUM_THREADS=1: one thread), measured
+// with clock_gettime(CLOCK_PROCESS_CPUTIME_ID); one iteration per N, after an untimed warm-up
+// E-step (first touch of the workspaces). Counters:
+//   cpu_s, estep_cpu_s, mstep_cpu_s   CPU seconds of the iteration and its two halves
+//   us_per_transition                 cpu_s / (N x 50 x 50) in microseconds (linearity goal)
+//   GFLOP                             counted GEMM FLOPs (training fwd+bwd + E-step forward)
+//   GFLOPS_cpu, peak_GFLOPS_cpu       GFLOP / cpu_s, and the 256^3 sgemm peak of this run
+//   ratio_to_bound                    cpu_s / (GFLOP / peak); the goal is <= 1.5
+//   segments, cache_MB                distinct cached segments and the cache's bytes
+//   rss_MB                            peak RSS of the process (getrusage ru_maxrss) so far
+//   load1                             the 1-minute load average when the iteration ended
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
 
 #include "learning/leaky_em.h"
 #include "learning/synthetic_labels.h"
@@ -12,64 +33,138 @@
 namespace prec::learning {
 namespace {
 
-constexpr int kSegments = 2000, kT = 50, kDim = 128, kK = 3, kLabels = 50;
+constexpr int kPoolSegments = 2000, kT = 50, kDim = 128, kK = 3, kLabels = 50;
 
-void BM_GemmPeak(benchmark::State& state) {
+double cpuSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+double load1() {
+  double l = -1;
+  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &l) != 1) l = -1;
+    std::fclose(f);
+  }
+  return l;
+}
+
+double peakRssMb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+double gPeakCpu = 0;  // best 256^3 sgemm GFLOPS per CPU second measured in this process
+
+// 256^3 sgemm (Eigen product -> OpenBLAS) for about `seconds` of CPU; GFLOPS per CPU second.
+double sgemmPeakCpu(double seconds) {
   const int n = 256;
   nn::Matrix a = nn::Matrix::Random(n, n), b = nn::Matrix::Random(n, n), c(n, n);
-  for (auto _ : state) {
-    c.noalias() = a * b;
-    benchmark::DoNotOptimize(c.data());
+  for (int i = 0; i < 10; ++i) c.noalias() = a * b;
+  long iters = 0;
+  const double start = cpuSeconds();
+  double used = 0;
+  while (used < seconds) {
+    for (int i = 0; i < 50; ++i) c.noalias() = a * b;
+    iters += 50;
+    used = cpuSeconds() - start;
   }
-  state.counters["GFLOPS"] =
-      benchmark::Counter(2.0 * n * n * n * state.iterations(), benchmark::Counter::kIsRate,
-                         benchmark::Counter::kIs1000);
+  benchmark::DoNotOptimize(c.data());
+  return 2.0 * n * n * n * double(iters) / used / 1e9;
 }
-BENCHMARK(BM_GemmPeak)->Unit(benchmark::kMicrosecond);
+
+void BM_GemmPeak(benchmark::State& state) {
+  double best = 0;
+  for (auto _ : state) best = std::max(best, sgemmPeakCpu(0.1));
+  gPeakCpu = std::max(gPeakCpu, best);
+  state.counters["peak_GFLOPS_cpu"] = best;
+  state.counters["load1"] = load1();
+}
+BENCHMARK(BM_GemmPeak)->Iterations(5)->Unit(benchmark::kMillisecond);
+
+// The labels of `pool` with one private cached segment each (a copy of the pool segment).
+LabelledSegments distinctSegments(const LabelledSegments& pool) {
+  LabelledSegments d;
+  d.num_users = pool.num_users;
+  d.segment_length = pool.segment_length;
+  d.user = pool.user;
+  d.value = pool.value;
+  d.weight = pool.weight;
+  const nn::Index t = pool.segment_length;
+  d.features.resize(pool.featureDim(), nn::Index(pool.numLabels()) * t);
+  for (int m = 0; m < pool.numLabels(); ++m) {
+    d.features.middleCols(nn::Index(m) * t, t) = pool.features.middleCols(pool.segment[m] * t, t);
+    d.segment.push_back(m);
+  }
+  return d;
+}
 
 void BM_EmIteration(benchmark::State& state) {
   SyntheticSpec spec;
   spec.users = static_cast<int>(state.range(0));
   spec.labels_per_user = kLabels;
   spec.groups = 3;
-  spec.segments = kSegments;
+  spec.segments = kPoolSegments;
   spec.segment_length = kT;
   spec.feature_dim = kDim;
-  const SyntheticSet s = makeSyntheticSet(spec);
   const int epochs = static_cast<int>(state.range(1));
+  const bool distinct = state.range(2) != 0;
+  SyntheticSet s = makeSyntheticSet(spec);
+  if (distinct) s.data = distinctSegments(s.data);
+  const LabelledSegments& data = s.data;
   RewardHeads heads(RewardHeadConfig{}, kDim, kK, 1);
   std::vector<int> z(spec.users);
   for (int i = 0; i < spec.users; ++i) z[i] = i % kK;
   const Eigen::VectorXd log_rho = uniformLogPrior(kK);
+  if (gPeakCpu <= 0)
+    for (int i = 0; i < 5; ++i) gPeakCpu = std::max(gPeakCpu, sgemmPeakCpu(0.1));
+  // Warm-up (untimed): one E-step touches the heads' workspaces (9 members x 12,800 columns)
+  // once; a real EM pays that at its initialisation, not per iteration. It changes no weight.
+  benchmark::DoNotOptimize(heads.userLogLikelihood(data).sum());
+  double estep = 0, mstep = 0;
   for (auto _ : state) {
-    const Eigen::MatrixXd ll = heads.userLogLikelihood(s.data);  // E-step
+    const double t0 = cpuSeconds();
+    const Eigen::MatrixXd ll = heads.userLogLikelihood(data);  // E-step
     z = hardAssignment(ll, log_rho);
-    benchmark::DoNotOptimize(leakyMStep(s.data, heads, z, 0.05, epochs, 3));  // M-step
+    const double t1 = cpuSeconds();
+    benchmark::DoNotOptimize(leakyMStep(data, heads, z, 0.05, epochs, 3));  // M-step
+    const double t2 = cpuSeconds();
+    estep += t1 - t0;
+    mstep += t2 - t1;
   }
+  const double iters = double(state.iterations());
+  const double cpu = (estep + mstep) / iters;
   const double transitions = double(spec.users) * kLabels * kT;
   const int members = kK * heads.ensembleSize();
-  // Counted FLOPs: training fwd+bwd on every labelled transition per head member and epoch,
-  // plus the E-step's forward over the cached segments.
-  const double fwd = 2.0 * heads.head(0).member(0).macsPerSample();
-  const double flops =
-      members * (epochs * transitions * heads.trainFlopsPerStep() + double(kSegments) * kT * fwd);
-  state.counters["time_per_labelled_transition"] = benchmark::Counter(
-      transitions * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert,
-      benchmark::Counter::kIs1000);
-  state.counters["GFLOP_per_iter"] = flops / 1e9;
-  // Rates use the real time (UseRealTime); on a shared machine compare GFLOP_per_iter with the
-  // CPU time column instead (the bench runs single-threaded, OPENBLAS_NUM_THREADS=1).
-  state.counters["GFLOPS"] = benchmark::Counter(
-      flops * state.iterations(), benchmark::Counter::kIsRate, benchmark::Counter::kIs1000);
-  state.counters["cache_MB"] = double(s.data.features.size()) * sizeof(float) / 1e6;
+  // Counted FLOPs (GEMMs only): training fwd+bwd on every labelled transition per head
+  // member and epoch, plus the E-step's dropout-free forward over every cached segment.
+  const double fwd = 2.0 * double(heads.head(0).member(0).macsPerSample());
+  const double flops = members * (epochs * transitions * heads.trainFlopsPerStep() +
+                                  double(data.numSegments()) * kT * fwd);
+  state.counters["cpu_s"] = cpu;
+  state.counters["estep_cpu_s"] = estep / iters;
+  state.counters["mstep_cpu_s"] = mstep / iters;
+  state.counters["us_per_transition"] = 1e6 * cpu / transitions;
+  state.counters["GFLOP"] = flops / 1e9;
+  state.counters["GFLOPS_cpu"] = flops / 1e9 / cpu;
+  state.counters["peak_GFLOPS_cpu"] = gPeakCpu;
+  state.counters["ratio_to_bound"] = cpu / (flops / 1e9 / gPeakCpu);
+  state.counters["segments"] = data.numSegments();
+  state.counters["cache_MB"] = double(data.features.size()) * sizeof(float) / 1e6;
+  state.counters["rss_MB"] = peakRssMb();
+  state.counters["load1"] = load1();
 }
+// Distinct (one segment per label) at the three N, then the pool-shaped cache at N = 300.
 BENCHMARK(BM_EmIteration)
-    ->Args({300, 3})
-    ->Args({1000, 3})
-    ->Args({3000, 3})
+    ->Args({300, 3, 1})
+    ->Args({1000, 3, 1})
+    ->Args({3000, 3, 1})
+    ->Args({300, 3, 0})
+    ->Args({300, 1, 0})
     ->Unit(benchmark::kSecond)
-    ->Iterations(1)
-    ->UseRealTime();
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace prec::learning

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <numeric>
 #include <random>
+#include <type_traits>
 
 #include "learning/baselines/clustering_method.h"
 #include "nn/losses.h"
@@ -46,12 +47,25 @@ RewardHeadsT<S>::RewardHeadsT(const RewardHeadConfig& config, int feature_dim, i
 }
 
 template <typename S>
-void RewardHeadsT<S>::gather(const LabelledSegments& data, const int* segments, int count) {
-  const int t = data.segment_length;
-  x_.resize(data.featureDim(), static_cast<nn::Index>(count) * t);
+nn::ConstRefT<S> RewardHeadsT<S>::gather(const LabelledSegments& data, const int* segments,
+                                         int count) {
+  const nn::Index t = data.segment_length, cols = static_cast<nn::Index>(count) * t;
+  if (x_.rows() != data.featureDim() || x_.cols() < cols) x_.resize(data.featureDim(), cols);
   for (int j = 0; j < count; ++j)
-    x_.middleCols(static_cast<nn::Index>(j) * t, t) =
-        data.features.middleCols(static_cast<nn::Index>(segments[j]) * t, t).template cast<S>();
+    x_.middleCols(j * t, t) = data.features.middleCols(segments[j] * t, t).template cast<S>();
+  return x_.leftCols(cols);
+}
+
+template <typename S>
+nn::ConstRefT<S> RewardHeadsT<S>::segmentRange(const LabelledSegments& data, int start, int count) {
+  if constexpr (std::is_same_v<S, float>) {
+    const nn::Index t = data.segment_length;
+    return data.features.middleCols(start * t, static_cast<nn::Index>(count) * t);
+  } else {
+    batchSegments_.resize(count);
+    std::iota(batchSegments_.begin(), batchSegments_.end(), start);
+    return gather(data, batchSegments_.data(), count);
+  }
 }
 
 template <typename S>
@@ -81,7 +95,8 @@ double RewardHeadsT<S>::trainEpoch(const LabelledSegments& data, const Eigen::Ma
       batchSegments_[j] = data.segment[m];
       y_[j] = static_cast<S>(data.value[m]);
     }
-    gather(data, batchSegments_.data(), b);
+    // One gathered minibatch for all K x E members; the members read it in place.
+    const nn::ConstRefT<S> x = gather(data, batchSegments_.data(), b);
     score_.resize(1, b);
     dScore_.resize(1, b);
     dStep_.resize(1, static_cast<nn::Index>(b) * t);
@@ -92,7 +107,7 @@ double RewardHeadsT<S>::trainEpoch(const LabelledSegments& data, const Eigen::Ma
       }
       for (int e = 0; e < e_count; ++e) {
         nn::MlpT<S>& net = heads_[k].member(e);
-        const auto logits = net.forward(x_, true);
+        const auto logits = net.forwardNoCopy(x, true);
         nn::segmentMeanForward<S>(logits, t, score_);
         loss_sum += nn::bceWithLogits<S>(score_, y_, w_, dScore_);
         nn::segmentMeanBackward<S>(dScore_, t, dStep_);
@@ -110,16 +125,13 @@ Eigen::MatrixXd RewardHeadsT<S>::segmentScores(const LabelledSegments& data) {
   const int s_count = data.numSegments(), t = data.segment_length, e_count = config_.ensemble;
   const int chunk = std::max(1, config_.batch > 0 ? config_.batch : 256);
   Eigen::MatrixXd out(numClusters() * e_count, s_count);
-  std::vector<int> segs;
   for (int start = 0; start < s_count; start += chunk) {
     const int b = std::min(chunk, s_count - start);
-    segs.resize(b);
-    std::iota(segs.begin(), segs.end(), start);
-    gather(data, segs.data(), b);
+    const nn::ConstRefT<S> x = segmentRange(data, start, b);
     score_.resize(1, b);
     for (int k = 0; k < numClusters(); ++k)
       for (int e = 0; e < e_count; ++e) {
-        nn::segmentMeanForward<S>(heads_[k].member(e).forward(x_, false), t, score_);
+        nn::segmentMeanForward<S>(heads_[k].member(e).forwardNoCopy(x, false), t, score_);
         out.block(k * e_count + e, start, 1, b) = score_.template cast<double>();
       }
   }

@@ -60,7 +60,11 @@ class RewardHeadsT {
   double trainFlopsPerStep() const;
 
  private:
-  void gather(const LabelledSegments& data, const int* segments, int count);
+  // Copies the segments' steps into x_ (grown, never shrunk) and returns them as one block.
+  nn::ConstRefT<S> gather(const LabelledSegments& data, const int* segments, int count);
+  // The steps of segments [start, start + count): the cache itself when S is float (no copy),
+  // else a gathered copy.
+  nn::ConstRefT<S> segmentRange(const LabelledSegments& data, int start, int count);
   RewardHeadConfig config_;
   std::vector<nn::EnsembleT<S>> heads_;
   std::vector<nn::AdamWT<S>> optimizers_;  // one per (cluster, member): index k*E + e

@@ -23,30 +23,72 @@ void checkShapes(const ConstRefT<S>& A, bool transA, const ConstRefT<S>& B, bool
     throw Error(msg("gemm: op(A) ", m, "x", k, " times op(B) ", kb, "x", n, " into C ", C.rows(),
                     "x", C.cols()));
 }
+
+void gemv(bool trans, int m, int n, float alpha, const float* a, int lda, const float* x, int incx,
+          float beta, float* y, int incy) {
+  cblas_sgemv(CblasColMajor, trans ? CblasTrans : CblasNoTrans, m, n, alpha, a, lda, x, incx, beta,
+              y, incy);
+}
+void gemv(bool trans, int m, int n, double alpha, const double* a, int lda, const double* x,
+          int incx, double beta, double* y, int incy) {
+  cblas_dgemv(CblasColMajor, trans ? CblasTrans : CblasNoTrans, m, n, alpha, a, lda, x, incx, beta,
+              y, incy);
+}
+void gemmCall(bool transA, bool transB, int m, int n, int k, float alpha, const float* a, int lda,
+              const float* b, int ldb, float beta, float* c, int ldc) {
+  cblas_sgemm(CblasColMajor, transA ? CblasTrans : CblasNoTrans, transB ? CblasTrans : CblasNoTrans,
+              m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
+}
+void gemmCall(bool transA, bool transB, int m, int n, int k, double alpha, const double* a, int lda,
+              const double* b, int ldb, double beta, double* c, int ldc) {
+  cblas_dgemm(CblasColMajor, transA ? CblasTrans : CblasNoTrans, transB ? CblasTrans : CblasNoTrans,
+              m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
+}
 }  // namespace
 
-template <>
-void gemm<float>(const ConstRefT<float>& A, bool transA, const ConstRefT<float>& B, bool transB,
-                 RefT<float> C, float alpha, float beta) {
+// The 1-row output layer of a reward head makes two degenerate shapes, which sgemm runs at a
+// fraction of its speed (it packs a whole operand for one row of work):
+//   m == 1 (forward W X, gradient dY Xᵀ): a GEMV, cᵀ = op(B)ᵀ aᵀ;
+//   k == 1 (input gradient Wᵀ dY):        an outer product, written column by column.
+// Both give the same values as sgemm up to float summation order.
+template <typename S>
+void gemm(const ConstRefT<S>& A, bool transA, const ConstRefT<S>& B, bool transB, RefT<S> C,
+          S alpha, S beta) {
   Index k;
-  checkShapes<float>(A, transA, B, transB, C, k);
+  checkShapes<S>(A, transA, B, transB, C, k);
   if (C.size() == 0) return;
-  cblas_sgemm(CblasColMajor, transA ? CblasTrans : CblasNoTrans, transB ? CblasTrans : CblasNoTrans,
-              int(C.rows()), int(C.cols()), int(k), alpha, A.data(), ld(A.outerStride(), A.rows()),
-              B.data(), ld(B.outerStride(), B.rows()), beta, C.data(),
-              ld(C.outerStride(), C.rows()));
+  const int m = int(C.rows()), n = int(C.cols());
+  const int lda = ld(A.outerStride(), A.rows()), ldb = ld(B.outerStride(), B.rows());
+  const int ldc = ld(C.outerStride(), C.rows());
+  if (m == 1 && k > 0) {
+    const int incA = transA ? 1 : lda;  // op(A) is 1 x k
+    if (transB)                         // B is n x k
+      gemv(false, n, int(k), alpha, B.data(), ldb, A.data(), incA, beta, C.data(), ldc);
+    else  // B is k x n
+      gemv(true, int(k), n, alpha, B.data(), ldb, A.data(), incA, beta, C.data(), ldc);
+    return;
+  }
+  if (k == 1) {
+    const S* a = A.data();  // op(A) is m x 1
+    const Index incA = transA ? lda : 1;
+    const S* b = B.data();  // op(B) is 1 x n
+    const Index incB = transB ? 1 : ldb;
+    for (Index j = 0; j < n; ++j) {
+      S* c = C.data() + j * ldc;
+      const S bj = alpha * b[j * incB];
+      if (beta == S(0))
+        for (Index i = 0; i < m; ++i) c[i] = a[i * incA] * bj;
+      else
+        for (Index i = 0; i < m; ++i) c[i] = beta * c[i] + a[i * incA] * bj;
+    }
+    return;
+  }
+  gemmCall(transA, transB, m, n, int(k), alpha, A.data(), lda, B.data(), ldb, beta, C.data(), ldc);
 }
 
-template <>
-void gemm<double>(const ConstRefT<double>& A, bool transA, const ConstRefT<double>& B, bool transB,
-                  RefT<double> C, double alpha, double beta) {
-  Index k;
-  checkShapes<double>(A, transA, B, transB, C, k);
-  if (C.size() == 0) return;
-  cblas_dgemm(CblasColMajor, transA ? CblasTrans : CblasNoTrans, transB ? CblasTrans : CblasNoTrans,
-              int(C.rows()), int(C.cols()), int(k), alpha, A.data(), ld(A.outerStride(), A.rows()),
-              B.data(), ld(B.outerStride(), B.rows()), beta, C.data(),
-              ld(C.outerStride(), C.rows()));
-}
+template void gemm<float>(const ConstRefT<float>&, bool, const ConstRefT<float>&, bool, RefT<float>,
+                          float, float);
+template void gemm<double>(const ConstRefT<double>&, bool, const ConstRefT<double>&, bool,
+                           RefT<double>, double, double);
 
 }  // namespace prec::nn

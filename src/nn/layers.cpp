@@ -22,10 +22,12 @@ void linearForward(const ConstRefT<S>& W, const ConstVecRefT<S>& b, const ConstR
 
 template <typename S>
 void linearBackward(const ConstRefT<S>& W, const ConstRefT<S>& X, const ConstRefT<S>& dY,
-                    RefT<S> dW, VecRefT<S> db, RefT<S>* dX, bool accumulate) {
+                    RefT<S> dW, VecRefT<S> db, RefT<S>* dX, bool accumulate, bool biasDone) {
   gemm<S>(dY, false, X, true, dW, S(1), accumulate ? S(1) : S(0));
-  if (!accumulate) db.setZero();
-  for (Index j = 0; j < dY.cols(); ++j) db += dY.col(j);  // contiguous column sums
+  if (!biasDone) {
+    if (!accumulate) db.setZero();
+    for (Index j = 0; j < dY.cols(); ++j) db += dY.col(j);  // contiguous column sums
+  }
   if (dX != nullptr) gemm<S>(W, true, dY, false, *dX);
 }
 
@@ -67,12 +69,29 @@ S biasReluDropout(const ConstVecRefT<S>& b, RefT<S> Y, double p, SplitMix64* rng
 }
 
 template <typename S>
-void reluDropoutBackward(const ConstRefT<S>& Y, RefT<S> dY, S scale) {
+void reluDropoutBackward(const ConstRefT<S>& Y, RefT<S> dY, S scale, VecRefT<S>* db,
+                         bool accumulate) {
   const Index rows = Y.rows();
+  if (db == nullptr) {
+    for (Index j = 0; j < Y.cols(); ++j) {
+      const S* y = Y.col(j).data();
+      S* d = dY.col(j).data();
+      for (Index i = 0; i < rows; ++i) d[i] = y[i] > S(0) ? d[i] * scale : S(0);
+    }
+    return;
+  }
+  if (db->size() != rows)
+    throw Error(msg("relu backward: bias gradient has ", db->size(), " entries, expected ", rows));
+  if (!accumulate) db->setZero();
+  S* sum = db->data();
   for (Index j = 0; j < Y.cols(); ++j) {
     const S* y = Y.col(j).data();
     S* d = dY.col(j).data();
-    for (Index i = 0; i < rows; ++i) d[i] = y[i] > S(0) ? d[i] * scale : S(0);
+    for (Index i = 0; i < rows; ++i) {
+      const S g = y[i] > S(0) ? d[i] * scale : S(0);
+      d[i] = g;
+      sum[i] += g;
+    }
   }
 }
 
@@ -80,9 +99,9 @@ void reluDropoutBackward(const ConstRefT<S>& Y, RefT<S> dY, S scale) {
   template void linearForward<S>(const ConstRefT<S>&, const ConstVecRefT<S>&, const ConstRefT<S>&, \
                                  RefT<S>);                                                         \
   template void linearBackward<S>(const ConstRefT<S>&, const ConstRefT<S>&, const ConstRefT<S>&,   \
-                                  RefT<S>, VecRefT<S>, RefT<S>*, bool);                            \
+                                  RefT<S>, VecRefT<S>, RefT<S>*, bool, bool);                      \
   template S biasReluDropout<S>(const ConstVecRefT<S>&, RefT<S>, double, SplitMix64*);             \
-  template void reluDropoutBackward<S>(const ConstRefT<S>&, RefT<S>, S);
+  template void reluDropoutBackward<S>(const ConstRefT<S>&, RefT<S>, S, VecRefT<S>*, bool);
 PREC_NN_INSTANTIATE(float)
 PREC_NN_INSTANTIATE(double)
 #undef PREC_NN_INSTANTIATE

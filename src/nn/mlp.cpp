@@ -82,15 +82,22 @@ Eigen::Map<const VectorT<S>> MlpT<S>::bias(int l) const {
 
 template <typename S>
 void MlpT<S>::reserve(Index batch, bool inputGrad) {
+  reserveWork(batch, inputGrad, true);
+}
+
+template <typename S>
+void MlpT<S>::reserveWork(Index batch, bool inputGrad, bool inputCopy) {
   if (batch > capacity_) {
     // setZero touches the pages now, so the first training step is not the slow one.
     capacity_ = batch;
-    input_.setZero(inputDim(), capacity_);
     for (int l = 0; l < numLayers(); ++l) {
       acts_[l].setZero(config_.sizes[l + 1], capacity_);
       if (l > 0 || deltaInput_) deltas_[l].setZero(config_.sizes[l], capacity_);
     }
   }
+  // The input copy only for forward(): forwardNoCopy reads the caller's storage.
+  if ((inputCopy || input_.size() > 0) && input_.cols() < capacity_)
+    input_.setZero(inputDim(), capacity_);
   if (inputGrad && !deltaInput_) {
     deltaInput_ = true;
     deltas_[0].setZero(inputDim(), capacity_);
@@ -105,6 +112,26 @@ ConstRefT<S> MlpT<S>::forward(const ConstRefT<S>& x, bool training) {
   reserve(n);
   batch_ = n;
   input_.leftCols(n) = x;
+  inputData_ = input_.data();
+  inputLd_ = input_.outerStride();
+  return run(training);
+}
+
+template <typename S>
+ConstRefT<S> MlpT<S>::forwardNoCopy(const ConstRefT<S>& x, bool training) {
+  if (x.rows() != inputDim())
+    throw Error(msg("mlp forward: input has ", x.rows(), " rows, the network takes ", inputDim()));
+  const Index n = x.cols();
+  reserveWork(n, false, false);
+  batch_ = n;
+  inputData_ = x.data();
+  inputLd_ = std::max<Index>(x.outerStride(), x.rows());
+  return run(training);
+}
+
+template <typename S>
+ConstRefT<S> MlpT<S>::run(bool training) {
+  const Index n = batch_;
   const bool drop = training && config_.dropout > 0.0;
   dropoutScale_ = S(1);
   // Depth-first over column chunks: a chunk's activations are still in cache when the
@@ -113,7 +140,8 @@ ConstRefT<S> MlpT<S>::forward(const ConstRefT<S>& x, bool training) {
   for (Index c0 = 0; c0 < n; c0 += chunk_) {
     const Index nc = std::min(chunk_, n - c0);
     for (int l = 0; l < numLayers(); ++l) {
-      const ConstRefT<S> prev = (l == 0 ? input_ : acts_[l - 1]).middleCols(c0, nc);
+      const ConstRefT<S> prev =
+          l == 0 ? ConstRefT<S>(inputCols(c0, nc)) : ConstRefT<S>(acts_[l - 1].middleCols(c0, nc));
       auto Y = acts_[l].middleCols(c0, nc);
       if (l + 1 < numLayers()) {
         gemm<S>(weight(l), false, prev, false, Y);
@@ -142,15 +170,24 @@ ConstRefT<S> MlpT<S>::backward(const ConstRefT<S>& dOut, bool inputGrad, bool ac
     Index ld = dOut.outerStride();
     for (int l = numLayers() - 1; l >= 0; --l) {
       const CMap dY(cur, config_.sizes[l + 1], nc, Eigen::OuterStride<>(ld));
-      const ConstRefT<S> X = (l == 0 ? input_ : acts_[l - 1]).middleCols(c0, nc);
+      const ConstRefT<S> X =
+          l == 0 ? ConstRefT<S>(inputCols(c0, nc)) : ConstRefT<S>(acts_[l - 1].middleCols(c0, nc));
       Eigen::Map<MatrixT<S>> gW(grads_.data() + offsets_[l], config_.sizes[l + 1],
                                 config_.sizes[l]);
       Eigen::Map<VectorT<S>> gb(gW.data() + gW.size(), config_.sizes[l + 1]);
       const bool needDx = l > 0 || inputGrad;
       RefT<S> dX = deltas_[l].middleCols(needDx ? c0 : 0, needDx ? nc : 0);
-      linearBackward<S>(weight(l), X, dY, gW, gb, needDx ? &dX : nullptr, add);
+      // A hidden layer's bias gradient was summed by the masking pass of the layer above.
+      const bool biasDone = l + 1 < numLayers();
+      linearBackward<S>(weight(l), X, dY, gW, gb, needDx ? &dX : nullptr, add, biasDone);
       if (!needDx) break;
-      if (l > 0) reluDropoutBackward<S>(acts_[l - 1].middleCols(c0, nc), dX, dropoutScale_);
+      if (l > 0) {
+        Eigen::Map<VectorT<S>> gbBelow(
+            grads_.data() + offsets_[l - 1] + Index(config_.sizes[l]) * config_.sizes[l - 1],
+            config_.sizes[l]);
+        VecRefT<S> gbRef(gbBelow);
+        reluDropoutBackward<S>(acts_[l - 1].middleCols(c0, nc), dX, dropoutScale_, &gbRef, add);
+      }
       cur = dX.data();
       ld = deltas_[l].outerStride();
     }

@@ -48,6 +48,11 @@ class MlpT {
   // Forward over the columns of x (inputDim × n). training = true applies dropout. The result
   // (outputDim × n) stays valid until the next forward. Activations are kept for backward.
   ConstRefT<S> forward(const ConstRefT<S>& x, bool training);
+  // The same, without copying x into the network's input workspace: backward reads x where it
+  // lies, so x's storage must stay alive and unchanged until the matching backward (pass a
+  // matrix or a block of one, not an expression, which would bind to a temporary). Results
+  // are identical to forward().
+  ConstRefT<S> forwardNoCopy(const ConstRefT<S>& x, bool training);
   // Backward of the last forward, given dLoss/dOutput (outputDim × n). Writes the parameter
   // gradients (adds to them if accumulate). If inputGrad, returns dLoss/dx (inputDim × n).
   ConstRefT<S> backward(const ConstRefT<S>& dOut, bool inputGrad = false, bool accumulate = false);
@@ -69,6 +74,12 @@ class MlpT {
 
  private:
   void layout();
+  void reserveWork(Index batch, bool inputGrad, bool inputCopy);
+  ConstRefT<S> run(bool training);
+  // The input the last forward saw: input_ (a copy) or the caller's storage (forwardNoCopy).
+  Eigen::Map<const MatrixT<S>, 0, Eigen::OuterStride<>> inputCols(Index c0, Index nc) const {
+    return {inputData_ + c0 * inputLd_, inputDim(), nc, Eigen::OuterStride<>(inputLd_)};
+  }
   MlpConfig config_;
   std::vector<Index> offsets_;  // start of layer l's W in params_
   VectorT<S> params_, grads_;
@@ -80,7 +91,9 @@ class MlpT {
   bool deltaInput_ = false;
   static constexpr Index kDefaultChunk = 1024;
   Index chunk_ = kDefaultChunk;
-  Index batch_ = 0;        // columns of the last forward
+  Index batch_ = 0;  // columns of the last forward
+  const S* inputData_ = nullptr;
+  Index inputLd_ = 0;
   S dropoutScale_ = S(1);  // the scale the last forward applied (1 without dropout)
 };
 

@@ -2,6 +2,9 @@
 // mask's statistics. Each layer's loss is L = sum(C ⊙ Y) for a fixed random C, so dL/dY = C.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "nn/gemm.h"
 #include "nn/gradcheck.h"
 #include "nn/layers.h"
 #include "util/error.h"
@@ -55,6 +58,61 @@ TEST(NnLayers, LinearGradientsMatchFiniteDifferences) {
   linearBackward<double>(W, X, C, dW2, db2, nullptr, true);
   EXPECT_LT((dW2 - dW - Md::Ones(out, in)).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((db2 - db - Vd::Ones(out)).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// gemm() against Eigen's product for every transpose combination, on the general shape and on
+// the two degenerate ones it routes around sgemm (m = 1: GEMV; k = 1: outer product), with
+// beta 0 (C's old contents, even NaN, are ignored) and beta 1 (accumulate), on strided views.
+TEST(NnLayers, GemmMatchesEigenOnGeneralGemvAndOuterShapes) {
+  struct Shape {
+    Index m, n, k;
+  };
+  unsigned seed = 10;
+  for (const Shape sh : {Shape{4, 5, 3}, Shape{1, 7, 6}, Shape{5, 6, 1}, Shape{1, 4, 1}})
+    for (bool tA : {false, true})
+      for (bool tB : {false, true})
+        for (double beta : {0.0, 1.0}) {
+          // Operands as blocks of larger matrices, so the leading dimensions exceed the rows.
+          const Md Abig = random(tA ? sh.k + 2 : sh.m + 2, tA ? sh.m : sh.k, seed++);
+          const Md Bbig = random(tB ? sh.n + 3 : sh.k + 3, tB ? sh.k : sh.n, seed++);
+          const auto A = Abig.topRows(tA ? sh.k : sh.m);
+          const auto B = Bbig.topRows(tB ? sh.n : sh.k);
+          const Md opA = tA ? Md(A.transpose()) : Md(A);
+          const Md opB = tB ? Md(B.transpose()) : Md(B);
+          const Md C0 = random(sh.m, sh.n, seed++);
+          Md Cbig = Md::Constant(sh.m + 1, sh.n, std::nan(""));
+          Cbig.topRows(sh.m) = beta == 0.0 ? Md::Constant(sh.m, sh.n, std::nan("")) : C0;
+          gemm<double>(A, tA, B, tB, Cbig.topRows(sh.m), 0.5, beta);
+          const Md expect = 0.5 * opA * opB + (beta == 0.0 ? Md::Zero(sh.m, sh.n) : C0);
+          EXPECT_LT((Cbig.topRows(sh.m) - expect).cwiseAbs().maxCoeff(), 1e-12)
+              << "m=" << sh.m << " n=" << sh.n << " k=" << sh.k << " tA=" << tA << " tB=" << tB
+              << " beta=" << beta;
+          EXPECT_TRUE(Cbig.bottomRows(1).array().isNaN().all()) << "wrote outside C";
+        }
+  EXPECT_THROW(gemm<double>(Md::Ones(2, 3), false, Md::Ones(4, 2), false, Md(2, 2).leftCols(2)),
+               Error);
+}
+
+// The fused mask + bias-gradient pass gives the same gradient as the mask, then the sum.
+TEST(NnLayers, ReluBackwardWithBiasSumMatchesSeparatePasses) {
+  const Index rows = 6, cols = 9;
+  Md Y = random(rows, cols, 40);
+  Y = Y.cwiseMax(0.0);
+  const Md dY0 = random(rows, cols, 41);
+  Md sep = dY0, fused = dY0;
+  reluDropoutBackward<double>(Y, sep, 1.25);
+  const Vd sum = sep.rowwise().sum();
+  Vd db = Vd::Constant(rows, 7.0);
+  VecRefT<double> dbRef(db);
+  reluDropoutBackward<double>(Y, fused, 1.25, &dbRef, false);
+  EXPECT_LT((fused - sep).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((db - sum).cwiseAbs().maxCoeff(), 1e-12);
+  Md again = dY0;
+  reluDropoutBackward<double>(Y, again, 1.25, &dbRef, true);  // accumulate adds the same again
+  EXPECT_LT((db - 2 * sum).cwiseAbs().maxCoeff(), 1e-12);
+  Vd wrong(rows + 1);
+  VecRefT<double> wrongRef(wrong);
+  EXPECT_THROW(reluDropoutBackward<double>(Y, again, 1.0, &wrongRef, false), Error);
 }
 
 // ReLU (fused with the bias) and ReLU + dropout with a fixed mask: the mask comes from a

@@ -118,11 +118,13 @@ void BM_SprStep(benchmark::State& state) {
 }
 
 // One reward-head step: ensemble of 3 over 256 segments x 50 steps, segment mean, BCE.
+// args: {BLAS threads, column chunk of the depth-first pass (0 = the default)}.
 void BM_HeadStep(benchmark::State& state) {
   const int threads = int(state.range(0));
   setBlasThreads(threads);
   const Index segments = 256, T = 50, n = segments * T;
   Ensemble ens(MlpConfig{{128, 128, 128, 1}, 0.1}, 3, 3);
+  for (int m = 0; m < ens.size(); ++m) ens.member(m).setChunk(Index(state.range(1)));
   const Matrix x = Matrix::Random(128, n);
   Vector labels = Vector::Ones(segments), weights = Vector::Ones(segments);
   Matrix score(1, segments), dScore(1, segments), dStep(1, n);
@@ -161,7 +163,9 @@ void BM_IqlNetStep(benchmark::State& state) {
 
 BENCHMARK(BM_SgemmPeak256)->Arg(1)->Arg(2)->MinTime(0.3);
 BENCHMARK(BM_SprStep)->Args({1, 0})->Args({2, 0})->Args({2, 1})->MinTime(0.5);
-BENCHMARK(BM_HeadStep)->Arg(1)->Arg(2)->MinTime(1.0);
+BENCHMARK(BM_HeadStep)->Args({1, 0})->Args({2, 0})->MinTime(1.0);
+// Chunk sweep, single thread (the EM benchmark's setting).
+BENCHMARK(BM_HeadStep)->Args({1, 256})->Args({1, 512})->Args({1, 2048})->MinTime(1.0);
 BENCHMARK(BM_IqlNetStep)->Arg(1)->Arg(2)->MinTime(0.3);
 
 }  // namespace

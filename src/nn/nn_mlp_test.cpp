@@ -175,6 +175,26 @@ TEST(NnMlp, WorkspacesAreReusedAcrossBatchSizes) {
   EXPECT_EQ(before, after);  // same buffer: no reallocation
 }
 
+TEST(NnMlp, ForwardNoCopyMatchesForwardAndItsGradients) {
+  // Dropout on, a strided input block, several chunks: the no-copy path must see the same
+  // input columns in forward and backward and give bit-identical outputs and gradients.
+  Mlp a(MlpConfig{{4, 6, 5, 1}, 0.2}, 7), b(MlpConfig{{4, 6, 5, 1}, 0.2}, 7);
+  a.setChunk(3);
+  b.setChunk(3);
+  const Matrix big = Matrix::Random(6, 11);
+  const auto x = big.topRows(4);  // outer stride 6 > 4 rows
+  const Matrix dOut = Matrix::Random(1, 11);
+  const Matrix ya = a.forward(x, true);
+  const Matrix yb = b.forwardNoCopy(x, true);
+  EXPECT_EQ((ya - yb).cwiseAbs().maxCoeff(), 0.0f);
+  const Matrix dxa = a.backward(dOut, true);
+  const Matrix dxb = b.backward(dOut, true);
+  EXPECT_EQ((a.grads() - b.grads()).cwiseAbs().maxCoeff(), 0.0f);
+  EXPECT_EQ((dxa - dxb).cwiseAbs().maxCoeff(), 0.0f);
+  EXPECT_GT(a.grads().cwiseAbs().maxCoeff(), 0.0f);
+  EXPECT_THROW(b.forwardNoCopy(Matrix::Zero(5, 2), false), Error);
+}
+
 TEST(NnMlp, ShapeErrorsNameTheSizes) {
   Mlp net(kConfig, 2);
   try {
