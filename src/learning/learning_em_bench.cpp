@@ -17,6 +17,7 @@
 //   GFLOP                             counted GEMM FLOPs (training fwd+bwd + E-step forward)
 //   GFLOPS_cpu, peak_GFLOPS_cpu       GFLOP / cpu_s, and the 256^3 sgemm peak of this run
 //   ratio_to_bound                    cpu_s / (GFLOP / peak); the goal is <= 1.5
+//   peak_after_GFLOPS_cpu, ratio_to_bound_after   the same with the peak re-measured after
 //   segments, cache_MB                distinct cached segments and the cache's bytes
 //   rss_MB                            peak RSS of the process (getrusage ru_maxrss) so far
 //   load1                             the 1-minute load average when the iteration ended
@@ -151,6 +152,11 @@ void BM_EmIteration(benchmark::State& state) {
   state.counters["GFLOPS_cpu"] = flops / 1e9 / cpu;
   state.counters["peak_GFLOPS_cpu"] = gPeakCpu;
   state.counters["ratio_to_bound"] = cpu / (flops / 1e9 / gPeakCpu);
+  // The CPU-second peak moves with the host's clock (shared VM): measure it again right after.
+  double after = 0;
+  for (int i = 0; i < 5; ++i) after = std::max(after, sgemmPeakCpu(0.1));
+  state.counters["peak_after_GFLOPS_cpu"] = after;
+  state.counters["ratio_to_bound_after"] = cpu / (flops / 1e9 / after);
   state.counters["segments"] = data.numSegments();
   state.counters["cache_MB"] = double(data.features.size()) * sizeof(float) / 1e6;
   state.counters["rss_MB"] = peakRssMb();
