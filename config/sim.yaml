@@ -3,11 +3,15 @@
 # (sensor_msgs/JointState), geom_markers (visualization_msgs/MarkerArray, latched), /tf,
 # /clock (only with /use_sim_time), /diagnostics; subscribes action (prec_msgs/Action);
 # services reset (ResetSim), step (StepSim), pause (PauseSim). See docs/world.md.
+# The observation goes out on every step; joint_states, /tf and /clock at the rates below
+# (and the last frame of a blocking step call, a reset or a pause on each of them).
 env: hopper              # hopper | walker2d | halfcheetah | ant
 real_time_factor: 1.0    # sim seconds per wall second; 0 = as fast as possible
 start_paused: false      # true: wait for pause(false) or blocking step calls
 auto_reset: true         # running free: reset with seed + 1 when an episode ends
 seed: 0                  # reset-noise seed of the first episode
-tf_rate: 50.0            # Hz (wall) of world -> body transforms; 0 = after every step
+tf_rate: 50.0            # Hz of simulated time for world -> body transforms; 0 = every step
+joint_state_rate: 50.0   # Hz of simulated time for joint_states; 0 = every step
+clock_rate: 1000.0       # at most this many /clock messages per wall second; 0 = every step
 frame_prefix: ""         # prepended to body frame names (several robots in one tf tree)
 world_frame: world       # parent frame of every body

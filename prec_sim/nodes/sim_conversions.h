@@ -52,16 +52,24 @@ inline void fillJointState(const mjModel* m, const mjData* d, sensor_msgs::Joint
   }
 }
 
-// world -> every body, from the body's global pose.
-inline void bodyTransforms(const mjModel* m, const mjData* d, const ros::Time& stamp,
-                           const std::string& prefix, const std::string& world_frame,
-                           std::vector<geometry_msgs::TransformStamped>& out) {
-  out.resize(m->nbody - 1);
+// world -> every body: the frame names, once (no string work per publish).
+inline std::vector<geometry_msgs::TransformStamped> bodyTransformTemplate(
+    const mjModel* m, const std::string& prefix, const std::string& world_frame) {
+  std::vector<geometry_msgs::TransformStamped> out(m->nbody - 1);
   for (int b = 1; b < m->nbody; ++b) {
-    geometry_msgs::TransformStamped& t = out[b - 1];
+    out[b - 1].header.frame_id = world_frame;
+    out[b - 1].child_frame_id = bodyFrame(m, b, prefix, world_frame);
+  }
+  return out;
+}
+
+// Stamps and poses of a bodyTransformTemplate, from the bodies' global poses.
+inline void fillBodyTransforms(const mjData* d, const ros::Time& stamp,
+                               std::vector<geometry_msgs::TransformStamped>& out) {
+  for (size_t i = 0; i < out.size(); ++i) {
+    const size_t b = i + 1;
+    geometry_msgs::TransformStamped& t = out[i];
     t.header.stamp = stamp;
-    t.header.frame_id = world_frame;
-    t.child_frame_id = bodyFrame(m, b, prefix, world_frame);
     t.transform.translation.x = d->xpos[3 * b];
     t.transform.translation.y = d->xpos[3 * b + 1];
     t.transform.translation.z = d->xpos[3 * b + 2];

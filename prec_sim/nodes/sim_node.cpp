@@ -9,9 +9,11 @@
 #include <prec_msgs/StepSim.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
-#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_msgs/TFMessage.h>
 
+#include <chrono>
 #include <memory>
+#include <utility>
 
 #include "sim_conversions.h"
 #include "util/error.h"
@@ -34,7 +36,9 @@ class SimNode {
     options.start_paused = pnh_.param("start_paused", false);
     options.auto_reset = pnh_.param("auto_reset", true);
     options.seed = static_cast<std::uint64_t>(pnh_.param("seed", 0));
-    tf_rate_ = pnh_.param("tf_rate", 50.0);
+    tf_gate_ = world::RateGate("tf_rate", pnh_.param("tf_rate", 50.0));
+    joint_gate_ = world::RateGate("joint_state_rate", pnh_.param("joint_state_rate", 50.0));
+    clock_gate_ = world::RateGate("clock_rate", pnh_.param("clock_rate", 1000.0));
     prefix_ = pnh_.param<std::string>("frame_prefix", "");
     world_frame_ = pnh_.param<std::string>("world_frame", "world");
     use_sim_time_ = ros::param::param("/use_sim_time", false);
@@ -44,10 +48,12 @@ class SimNode {
         [this](const world::SimFrame& f, world::Env& e) { publishFrame(f, e); });
     const mjModel* m = runner_->env().model();
     joint_state_ = jointStateTemplate(m);
+    tf_msg_.transforms = bodyTransformTemplate(m, prefix_, world_frame_);
 
     obs_pub_ = nh_.advertise<prec_msgs::Observation>("observation", 1000);
     joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 1000);
     marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("geom_markers", 1, true);
+    tf_pub_ = nh_.advertise<tf2_msgs::TFMessage>("/tf", 100);
     if (use_sim_time_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 1000);
     marker_pub_.publish(geomMarkers(m, prefix_, world_frame_));
 
@@ -60,10 +66,6 @@ class SimNode {
     updater_.add("simulation", this, &SimNode::diagnose);
     diag_timer_ = nh_.createWallTimer(
         ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
-    if (tf_rate_ > 0) {
-      tf_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / tf_rate_),
-                                      [this](const ros::WallTimerEvent&) { publishTfNow(); });
-    }
     runner_->start();
     ROS_INFO("sim_node: %s, real_time_factor %.3g%s, %s", env.c_str(), options.real_time_factor,
              options.real_time_factor == 0 ? " (as fast as possible)" : "",
@@ -77,41 +79,68 @@ class SimNode {
     return use_sim_time_ ? ros::Time(f.sim_time) : ros::Time::now();
   }
 
-  // Runs on the stepping thread with the env locked.
+  double wallSeconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  }
+
+  // Runs on the stepping thread with the env locked, after every step and reset. The
+  // observation goes out every time; /clock at most clock_rate times per wall second,
+  // joint_states and /tf at their rates in simulated time. A topic without subscribers is
+  // not filled or serialised at all (its rate slots still advance, so what a late subscriber
+  // gets does not depend on when others listened).
   void publishFrame(const world::SimFrame& f, world::Env& e) {
     const ros::Time t = stamp(f);
-    if (use_sim_time_) {
-      rosgraph_msgs::Clock c;
-      c.clock = t;
-      clock_pub_.publish(c);
+    if (use_sim_time_ && clock_gate_.due(wallSeconds())) publishClock(t);
+    if (obs_pub_.getNumSubscribers() > 0) {
+      prec_msgs::Observation& o = obs_msg_;  // reused: no allocation per step
+      o.header.stamp = t;
+      if (o.env != e.name()) o.env = e.name();
+      o.episode = f.episode;
+      o.step = f.step;
+      o.observation.assign(f.obs.data(), f.obs.data() + f.obs.size());
+      o.action.assign(f.action.data(), f.action.data() + f.action.size());
+      o.reward = f.reward;
+      o.terminated = f.terminated;
+      o.truncated = f.truncated;
+      obs_pub_.publish(o);
     }
-    prec_msgs::Observation& o = obs_msg_;  // reused: no allocation per step
-    o.header.stamp = t;
-    if (o.env != e.name()) o.env = e.name();
-    o.episode = f.episode;
-    o.step = f.step;
-    o.observation.assign(f.obs.data(), f.obs.data() + f.obs.size());
-    o.action.assign(f.action.data(), f.action.data() + f.action.size());
-    o.reward = f.reward;
-    o.terminated = f.terminated;
-    o.truncated = f.truncated;
-    obs_pub_.publish(o);
+    if (joint_gate_.due(f.sim_time)) publishJoints(f, e, t);
+    if (tf_gate_.due(f.sim_time)) publishTf(e, t);
+  }
+
+  // The latest frame on every decimated topic that has not carried it yet: after a blocking
+  // step call, a reset or a pause, so a paused robot's clock, joints and tf are exact.
+  void publishLatest() {
+    runner_->inspect([this](const world::SimFrame& f, world::Env& e) {
+      const ros::Time t = stamp(f);
+      if (use_sim_time_) publishClock(t);
+      if (std::make_pair(f.episode, f.step) != last_joint_frame_) publishJoints(f, e, t);
+      publishTf(e, t);
+    });
+  }
+
+  void publishClock(const ros::Time& t) {
+    if (t <= last_clock_) return;  // never backwards, no repeats (a reset keeps the time)
+    last_clock_ = t;
+    if (clock_pub_.getNumSubscribers() == 0) return;
+    clock_msg_.clock = t;
+    clock_pub_.publish(clock_msg_);
+  }
+
+  void publishJoints(const world::SimFrame& f, world::Env& e, const ros::Time& t) {
+    last_joint_frame_ = {f.episode, f.step};
+    if (joint_pub_.getNumSubscribers() == 0) return;
     joint_state_.header.stamp = t;
     fillJointState(e.model(), e.data(), joint_state_);
     joint_pub_.publish(joint_state_);
-    if (tf_rate_ <= 0) publishTf(f, e);
   }
 
-  void publishTfNow() {
-    runner_->inspect([this](const world::SimFrame& f, world::Env& e) { publishTf(f, e); });
-  }
-
-  void publishTf(const world::SimFrame& f, world::Env& e) {
-    const ros::Time t = stamp(f);
+  void publishTf(world::Env& e, const ros::Time& t) {
     if (t <= last_tf_stamp_) return;  // nothing new (tf2 rejects repeated stamps)
     last_tf_stamp_ = t;
-    bodyTransforms(e.model(), e.data(), t, prefix_, world_frame_, transforms_);
-    tf_.sendTransform(transforms_);
+    if (tf_pub_.getNumSubscribers() == 0) return;
+    fillBodyTransforms(e.data(), t, tf_msg_.transforms);
+    tf_pub_.publish(tf_msg_);
   }
 
   void onAction(const prec_msgs::Action& msg) {
@@ -129,6 +158,7 @@ class SimNode {
     res.success = true;
     res.message = "episode " + std::to_string(f.episode) + " seed " + std::to_string(req.seed);
     res.observation = toFloats(f.obs);
+    publishLatest();
     return true;
   }
 
@@ -142,7 +172,7 @@ class SimNode {
       res.terminated = f.terminated;
       res.truncated = f.truncated;
       res.message = "stepped " + std::to_string(done) + " of " + std::to_string(req.n);
-      if (tf_rate_ > 0) publishTfNow();
+      publishLatest();
     } catch (const Error& e) {
       res.success = false;
       res.message = e.what();
@@ -153,6 +183,7 @@ class SimNode {
 
   bool onPause(prec_msgs::PauseSim::Request& req, prec_msgs::PauseSim::Response& res) {
     runner_->setPaused(req.pause);
+    if (req.pause) publishLatest();
     res.success = true;
     res.message = req.pause ? "paused" : "running";
     return true;
@@ -184,16 +215,20 @@ class SimNode {
   ros::NodeHandle nh_, pnh_;
   diagnostic_updater::Updater updater_;
   std::unique_ptr<world::SimRunner> runner_;
-  ros::Publisher obs_pub_, joint_pub_, marker_pub_, clock_pub_;
+  ros::Publisher obs_pub_, joint_pub_, marker_pub_, clock_pub_, tf_pub_;
   ros::Subscriber action_sub_;
   ros::ServiceServer reset_srv_, step_srv_, pause_srv_;
-  ros::WallTimer diag_timer_, tf_timer_;
-  tf2_ros::TransformBroadcaster tf_;
+  ros::WallTimer diag_timer_;
+  // Message buffers, reused on every publish; they and the state below are only touched with
+  // the runner's env locked (publishFrame, publishLatest), which also orders the clock.
   sensor_msgs::JointState joint_state_;
   prec_msgs::Observation obs_msg_;
-  std::vector<geometry_msgs::TransformStamped> transforms_;
-  ros::Time last_tf_stamp_;
-  double tf_rate_ = 50;
+  tf2_msgs::TFMessage tf_msg_;
+  rosgraph_msgs::Clock clock_msg_;
+  world::RateGate tf_gate_, joint_gate_, clock_gate_;  // sim, sim and wall seconds
+  ros::Time last_tf_stamp_, last_clock_;
+  std::pair<std::uint64_t, std::uint32_t> last_joint_frame_{~0ull, 0};  // episode, step
+  const std::chrono::steady_clock::time_point wall_start_ = std::chrono::steady_clock::now();
   std::string prefix_, world_frame_;
   bool use_sim_time_ = false;
 };

@@ -1,6 +1,8 @@
 #!/usr/bin/python3
 """rostest client for sim_node (halfcheetah, use_sim_time): pause, reset, step 100 steps, and
-check the observations, the tf frames, the clock, the markers and bad-action rejection."""
+check the observations, the tf frames, the clock, the markers, bad-action rejection, and that
+joint_states and /tf come at their rates in simulated time (sim_node.test sets both to RATE)
+with the last frame of a blocking step call always published."""
 import threading
 import time
 import unittest
@@ -11,11 +13,13 @@ from diagnostic_msgs.msg import DiagnosticArray
 from prec_msgs.msg import Action, Observation
 from prec_msgs.srv import PauseSim, ResetSim, StepSim
 from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
 BODIES = {"torso", "bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot"}
 DT = 0.05  # halfcheetah: 0.01 s x frame skip 5
+RATE = 5.0  # Hz of simulated time: ~joint_state_rate and ~tf_rate in sim_node.test
 
 
 def wait_until(cond, timeout=20.0):
@@ -31,11 +35,13 @@ class SimNodeTest(unittest.TestCase):
     def setUp(self):
         self.lock = threading.Lock()
         self.obs, self.clock, self.frames, self.markers, self.diag = [], [], set(), [], []
+        self.joints, self.torso_tf = [], []  # stamps (s)
         rospy.Subscriber("observation", Observation, self.keep(self.obs), queue_size=1000)
         rospy.Subscriber("/clock", Clock, self.keep(self.clock), queue_size=1000)
         rospy.Subscriber("/tf", TFMessage, self.on_tf, queue_size=1000)
         rospy.Subscriber("geom_markers", MarkerArray, self.keep(self.markers))
         rospy.Subscriber("/diagnostics", DiagnosticArray, self.keep(self.diag))
+        rospy.Subscriber("joint_states", JointState, self.on_joints, queue_size=1000)
         for name in ("pause", "reset", "step"):
             rospy.wait_for_service(name, timeout=30)
         self.pause = rospy.ServiceProxy("pause", PauseSim)
@@ -57,6 +63,12 @@ class SimNodeTest(unittest.TestCase):
             for t in msg.transforms:
                 if t.header.frame_id == "world":
                     self.frames.add(t.child_frame_id)
+                    if t.child_frame_id == "torso":
+                        self.torso_tf.append(t.header.stamp.to_sec())
+
+    def on_joints(self, msg):
+        with self.lock:
+            self.joints.append(msg.header.stamp.to_sec())
 
     def test_reset_step_100(self):
         self.assertTrue(self.pause(True).success)
@@ -96,6 +108,35 @@ class SimNodeTest(unittest.TestCase):
         self.assertIn("running free", refused_free.message)
         self.assertTrue(self.pause(True).success)
         self.assertTrue(self.step(1).success)
+
+    def test_joint_states_and_tf_at_their_sim_rate(self):
+        self.assertTrue(self.pause(True).success)
+        self.assertTrue(self.reset(11).success)
+        out = self.step(100)
+        self.assertTrue(out.success, out.message)
+        self.assertEqual(out.steps_done, 100)
+        time.sleep(1.0)
+        with self.lock:
+            obs = list(self.obs)
+            joints, torso = list(self.joints), list(self.torso_tf)
+        episode = max(o.episode for o in obs)
+        mine = [o for o in obs if o.episode == episode]
+        t_reset, t_end = mine[0].header.stamp.to_sec(), mine[-1].header.stamp.to_sec()
+        self.assertAlmostEqual(t_end - t_reset, 100 * DT, places=6)
+        for name, stamps in (("joint_states", joints), ("tf", torso)):
+            during = [t for t in stamps if t_reset + 1e-9 < t <= t_end + 1e-9]
+            # 100 steps = 5 s at RATE: one message per 1/RATE slot (25, or 26 when a slot
+            # falls on the first step), plus the last step's if it was not on a slot.
+            self.assertGreaterEqual(len(during), int(100 * DT * RATE), (name, during))
+            self.assertLessEqual(len(during), int(100 * DT * RATE) + 2, (name, during))
+            gaps = [b - a for a, b in zip(during, during[1:])]
+            # Every gap but the last (to the final frame) is exactly one slot: DT divides it.
+            for g in gaps[:-1]:
+                self.assertAlmostEqual(g, 1.0 / RATE, places=6, msg=(name, gaps))
+            self.assertGreater(gaps[-1], 0.0, (name, gaps))
+            self.assertLessEqual(gaps[-1], 1.0 / RATE + 1e-6, (name, gaps))
+            # The blocking step call left the final pose on the topic.
+            self.assertAlmostEqual(during[-1], t_end, places=6, msg=name)
 
     def test_markers_latched(self):
         self.assertTrue(wait_until(lambda: len(self.markers) > 0))

@@ -10,7 +10,25 @@ namespace {
 // A free-running loop that fell this far behind its schedule (a slow step, a pause) restarts
 // the schedule instead of bursting to catch up.
 constexpr std::chrono::milliseconds kMaxLag{100};
+// Sums of step sizes carry rounding: 5 x 0.008 must reach a 0.04 slot.
+constexpr double kSlotTolerance = 1e-9;
 }  // namespace
+
+RateGate::RateGate(const std::string& field, double rate_hz) {
+  if (!(rate_hz >= 0) || !std::isfinite(rate_hz)) {
+    throw Error(msg(field, ": value ", rate_hz, " Hz must be >= 0 (0 = every step)"));
+  }
+  period_ = rate_hz > 0 ? 1.0 / rate_hz : 0.0;
+}
+
+bool RateGate::due(double t) {
+  if (period_ == 0) return true;
+  if (started_ && t + kSlotTolerance < next_) return false;
+  next_ = started_ ? next_ + period_ : t + period_;
+  if (next_ <= t + kSlotTolerance) next_ = t + period_;  // far behind: restart at t
+  started_ = true;
+  return true;
+}
 
 SimRunner::SimRunner(std::unique_ptr<Env> env, SimOptions options, FrameCallback on_frame)
     : env_(std::move(env)), options_(options), on_frame_(std::move(on_frame)) {

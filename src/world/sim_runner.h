@@ -40,6 +40,25 @@ struct SimRate {
   double steps_per_second = 0;
 };
 
+// Decimates a stream of instants to at most `rate_hz` per second of the stream's own clock
+// (simulated or wall seconds, the caller's choice): due(t) is true for the first instant and
+// then once at least 1/rate_hz has passed since the previous due instant's slot; a
+// rate of 0 makes every instant due. Slots advance by whole periods, so a step size that does
+// not divide the period still averages the rate; after a gap (a pause) the slots restart at t.
+class RateGate {
+ public:
+  RateGate() = default;  // every instant due
+  // `field` names the rate in the error thrown for a negative or non-finite rate_hz.
+  RateGate(const std::string& field, double rate_hz);
+  bool due(double t);
+  double period() const { return period_; }
+
+ private:
+  double period_ = 0;
+  double next_ = 0;
+  bool started_ = false;
+};
+
 class SimRunner {
  public:
   // Runs with the env locked, after each step and reset: read env.model()/data() only here.

@@ -141,6 +141,50 @@ TEST(WorldSimRunner, RealTimeFactorBoundsSimulatedTime) {
   EXPECT_GT(sim.lastFrame().step, 0u);
 }
 
+// Which of n steps of size dt a gate at rate_hz lets through.
+std::vector<int> dueSteps(double rate_hz, double dt, int n) {
+  RateGate gate("rate", rate_hz);
+  std::vector<int> due;
+  double t = 0;
+  for (int i = 0; i < n; ++i, t += dt) {
+    if (gate.due(t)) due.push_back(i);
+  }
+  return due;
+}
+
+TEST(WorldSimRunner, RateGateDecimatesBySimulatedTime) {
+  // Rate 0: every step.
+  EXPECT_EQ(dueSteps(0, 0.008, 5), (std::vector<int>{0, 1, 2, 3, 4}));
+  // Hopper's dt 0.008 at 50 Hz (0.02 s): slots at 0, 0.02, 0.04, ... -> steps 0 (t 0),
+  // 3 (0.024), 5 (0.04, reached by summing 0.008 five times), 8 (0.064), 10 (0.08).
+  EXPECT_EQ(dueSteps(50, 0.008, 11), (std::vector<int>{0, 3, 5, 8, 10}));
+  // 1000 steps of 0.008 s (8 s) at 50 Hz: 400 slots, the rate holds on average.
+  EXPECT_EQ(dueSteps(50, 0.008, 1000).size(), 400u);
+  // A step longer than the period (ant, 0.05 s at 50 Hz): every step, no burst.
+  EXPECT_EQ(dueSteps(50, 0.05, 4), (std::vector<int>{0, 1, 2, 3}));
+  // A repeated instant (a reset keeps the time) is not due twice.
+  RateGate gate("rate", 10);
+  EXPECT_TRUE(gate.due(1.0));
+  EXPECT_FALSE(gate.due(1.0));
+  EXPECT_FALSE(gate.due(1.05));
+  EXPECT_TRUE(gate.due(1.1));
+  // After a gap the slots restart at the new instant instead of firing to catch up.
+  EXPECT_TRUE(gate.due(5.0));
+  EXPECT_FALSE(gate.due(5.02));
+  EXPECT_TRUE(gate.due(5.1));
+}
+
+TEST(WorldSimRunner, NegativeOrNanRateIsAnErrorNamingTheField) {
+  try {
+    RateGate("joint_state_rate", -1);
+    FAIL() << "negative rate accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("joint_state_rate: value -1"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(RateGate("tf_rate", NAN), Error);
+}
+
 TEST(WorldSimRunner, NegativeRealTimeFactorIsAnError) {
   SimOptions o;
   o.real_time_factor = -1;
