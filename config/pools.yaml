@@ -6,35 +6,35 @@
 # as a fall (halfcheetah otherwise flips onto its back and stays there). Horizons are in env steps (dt 0.008 for hopper and
 # walker2d, 0.05 for halfcheetah and ant); substeps/euler set the coarser planning model.
 hopper:
-  weights: {vel: 1.0, lateral: 0.0, height: 50.0, upright: 30.0, ctrl: 0.01, smooth: 0.02, fall_penalty: 50.0, max_tilt: 0.0}
+  weights: {vel: 5.0, lateral: 0.0, height: 5.0, upright: 10.0, ctrl: 0.01, smooth: 0.02, fall_penalty: 100.0, max_tilt: 0.0}
   target_height: 1.1
   medium:
-    planner: {horizon: 80, knots: 5, samples: 8, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
-    speed: [0.4, 1.0]
+    planner: {horizon: 80, knots: 5, samples: 12, noise: 0.3, temperature: 0.3, substeps: 2, euler: 1}
+    speed: [0.6, 1.2]
     lean: [-0.05, 0.05]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]
     action_noise: 0.1
   expert:
-    planner: {horizon: 100, knots: 6, samples: 16, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
-    speed: [0.8, 1.5]
+    planner: {horizon: 80, knots: 5, samples: 24, noise: 0.3, temperature: 0.3, substeps: 2, euler: 1}
+    speed: [0.8, 1.6]
     lean: [-0.05, 0.05]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]
     action_noise: 0.0
 walker2d:
-  weights: {vel: 1.0, lateral: 0.0, height: 20.0, upright: 5.0, ctrl: 0.01, smooth: 0.02, fall_penalty: 50.0, max_tilt: 0.0}
-  target_height: 1.1
+  weights: {vel: 1.0, lateral: 0.0, height: 20.0, upright: 10.0, ctrl: 0.01, smooth: 0.02, fall_penalty: 50.0, max_tilt: 0.0}
+  target_height: 1.2
   medium:
     planner: {horizon: 40, knots: 4, samples: 8, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
-    speed: [0.4, 1.0]
+    speed: [1.0, 2.0]
     lean: [-0.2, 0.2]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]
     action_noise: 0.1
   expert:
-    planner: {horizon: 50, knots: 5, samples: 16, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
-    speed: [1.2, 2.5]
+    planner: {horizon: 50, knots: 5, samples: 24, noise: 0.4, temperature: 0.0, substeps: 2, euler: 1}
+    speed: [2.0, 3.0]
     lean: [-0.2, 0.2]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]
@@ -43,32 +43,32 @@ halfcheetah:
   weights: {vel: 1.0, lateral: 0.0, height: 0.0, upright: 5.0, ctrl: 0.05, smooth: 0.02, fall_penalty: 100.0, max_tilt: 0.8}
   target_height: 0.0
   medium:
-    planner: {horizon: 12, knots: 4, samples: 8, noise: 1.0, temperature: 0.0, substeps: 3, euler: 1}
-    speed: [2.0, 5.0]
+    planner: {horizon: 12, knots: 6, samples: 16, noise: 1.0, temperature: 0.0, substeps: 5, euler: 1}
+    speed: [5.0, 9.0]
     lean: [-0.1, 0.1]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]
     action_noise: 0.1
   expert:
-    planner: {horizon: 16, knots: 4, samples: 16, noise: 1.0, temperature: 0.0, substeps: 3, euler: 1}
-    speed: [6.0, 10.0]
+    planner: {horizon: 12, knots: 6, samples: 32, noise: 1.0, temperature: 0.0, substeps: 5, euler: 1}
+    speed: [8.0, 12.0]
     lean: [-0.1, 0.1]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]
     action_noise: 0.0
 ant:
-  weights: {vel: 1.0, lateral: 0.5, height: 5.0, upright: 5.0, ctrl: 0.2, smooth: 0.05, fall_penalty: 50.0, max_tilt: 0.0}
+  weights: {vel: 1.0, lateral: 0.5, height: 5.0, upright: 20.0, ctrl: 0.5, smooth: 0.05, fall_penalty: 100.0, max_tilt: 0.3}
   target_height: 0.5
   medium:
-    planner: {horizon: 12, knots: 5, samples: 8, noise: 0.3, temperature: 0.0, substeps: 3, euler: 1}
-    speed: [0.3, 0.8]
+    planner: {horizon: 12, knots: 5, samples: 12, noise: 0.3, temperature: 0.0, substeps: 3, euler: 1}
+    speed: [0.8, 1.5]
     lean: [0.0, 0.0]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]
     action_noise: 0.1
   expert:
-    planner: {horizon: 16, knots: 6, samples: 12, noise: 0.3, temperature: 0.0, substeps: 3, euler: 1}
-    speed: [1.0, 2.0]
+    planner: {horizon: 16, knots: 6, samples: 24, noise: 0.3, temperature: 0.0, substeps: 3, euler: 1}
+    speed: [1.5, 2.5]
     lean: [0.0, 0.0]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]

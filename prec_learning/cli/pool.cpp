@@ -3,9 +3,11 @@
 //   generate   run the random/medium/expert behaviours on a robot into a pool file
 //   import     convert a D4RL or Minari HDF5 file into a pool file
 //   describe   size, tier and return statistics, and the descriptor-spread check
+//   probe      run a few full episodes of one tier's behaviour (planner tuning)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <map>
 
 #include "command.h"
@@ -23,10 +25,12 @@ namespace {
 const char* kUsage =
     "usage: prec pool generate --env E --transitions N --out FILE [--mix 1:2:2] [--seed 0]\n"
     "                          [--threads 2] [--segment-length 50] [--config config/pools.yaml]\n"
-    "                          [--gzip 4] [--quiet]\n"
+    "                          [--gzip 4] [--infos] [--quiet]\n"
     "       prec pool import --format d4rl|minari FILE --out FILE [--env E]\n"
     "                          [--tier random|medium|expert|unknown] [--segment-length 50]\n"
-    "       prec pool describe FILE [--no-spread]\n";
+    "       prec pool describe FILE [--no-spread]\n"
+    "       prec pool probe --env E [--tier expert] [--episodes 1] [--steps 1000] [--seed 0]\n"
+    "                          [--threads 2] [--config config/pools.yaml]\n";
 
 int generate(const Flags& f) {
   world::GenerateOptions o;
@@ -39,6 +43,7 @@ int generate(const Flags& f) {
   o.threads = static_cast<int>(f.getInt("threads", 2));
   o.segment_length = static_cast<int>(f.getInt("segment-length", 50));
   o.config_path = f.get("config", "");
+  o.infos = f.has("infos");
   const std::string out = f.require("out");
   const auto start = std::chrono::steady_clock::now();
   ProgressBar bar(msg("pool ", o.env), o.transitions, !f.has("quiet"));
@@ -111,6 +116,41 @@ int describe(const Flags& f) {
   return 0;  // the verdict is printed; a failing spread is a finding, not a usage error
 }
 
+// Full episodes of one tier, each from its own reset seed: return, length, fall, D4RL
+// score, mean forward speed and the CPU time per env step (all threads).
+int probe(const Flags& f) {
+  const std::string env_name = f.require("env");
+  const data::Tier tier = data::parseTier(f.get("tier", "expert"));
+  const long long episodes = f.getInt("episodes", 1), steps = f.getInt("steps", 1000);
+  if (episodes <= 0 || steps <= 0)
+    throw Error(msg("flags --episodes ", episodes, " / --steps ", steps, ": must be positive"));
+  const auto seed = static_cast<std::uint64_t>(f.getInt("seed", 0));
+  std::unique_ptr<world::Env> env = world::makeEnv(env_name);
+  std::unique_ptr<world::Behaviour> behaviour = world::makeTierBehaviour(
+      *env, f.get("config", ""), static_cast<int>(tier), static_cast<int>(f.getInt("threads", 2)));
+  double sum = 0;
+  for (long long k = 0; k < episodes; ++k) {
+    const std::clock_t cpu0 = std::clock();
+    const auto wall0 = std::chrono::steady_clock::now();
+    world::EpisodeStats st = world::runEpisode(
+        *env, *behaviour, seed + static_cast<std::uint64_t>(k), static_cast<int>(steps));
+    const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    sum += st.ret;
+    std::printf(
+        "episode %lld: %d steps%s, return %.1f (d4rl %.1f), %.2f m/s, %.2f cpu-ms/step, "
+        "%.2f wall-ms/step, style %s\n",
+        k, st.length, st.fell ? " FELL" : "", st.ret, world::d4rlScore(env_name, st.ret),
+        st.distance / (st.length * env->dt()), 1e3 * cpu / st.length, 1e3 * wall / st.length,
+        behaviour->episodeStyle().c_str());
+    std::fflush(stdout);
+  }
+  const double mean = sum / static_cast<double>(episodes);
+  std::printf("mean return %.1f, d4rl %.1f\n", mean, world::d4rlScore(env_name, mean));
+  return 0;
+}
+
 int runPool(const std::vector<std::string>& args) {
   if (args.size() < 2) {
     std::fprintf(stderr, "%s", kUsage);
@@ -121,12 +161,13 @@ int runPool(const std::vector<std::string>& args) {
   if (sub == "generate") return generate(f);
   if (sub == "import") return import(f);
   if (sub == "describe") return describe(f);
+  if (sub == "probe") return probe(f);
   std::fprintf(stderr, "prec pool: unknown subcommand '%s'\n%s", sub.c_str(), kUsage);
   return 2;
 }
 
 const bool kRegistered =
-    registerCommand({"pool", "generate, import or describe trajectory pools", &runPool});
+    registerCommand({"pool", "generate, import, describe or probe trajectory pools", &runPool});
 
 }  // namespace
 }  // namespace prec::cli

@@ -70,6 +70,7 @@ void MppiPlanner::rollout(int sample, int worker, const mjData* start, const Pla
       cost += task.weights().fall_penalty * (settings_.horizon - t);
       break;
     }
+    if (task.overTilted(d)) cost += task.weights().fall_penalty;
     prev = u;
   }
   costs_[sample] = cost;

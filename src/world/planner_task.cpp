@@ -53,12 +53,18 @@ double PlannerTask::stepCost(const mjModel* m, const mjData* d, double x_before,
   const double dv = vx - style_.target_speed;
   return weights_.vel * dv * dv + weights_.lateral * lateral * lateral +
          weights_.height * low * low + weights_.upright * e_up * e_up +
-         weights_.ctrl * style_.ctrl_scale * usq + weights_.smooth * style_.smooth_scale * dusq;
+         weights_.ctrl * style_.ctrl_scale * usq + weights_.smooth * style_.smooth_scale * dusq -
+         weights_.progress * vx;
 }
 
 bool PlannerTask::healthy(const mjModel* m, const mjData* d) const {
-  if (weights_.max_tilt > 0 && !(std::abs(tilt(d)) <= weights_.max_tilt)) return false;
   return !spec_.healthy || spec_.healthy(m, d);
+}
+
+bool PlannerTask::overTilted(const mjData* d) const {
+  const double z = free_base_ ? d->qpos[2] : d->qpos[1];
+  if (weights_.max_height > 0 && !(z <= weights_.max_height)) return true;
+  return weights_.max_tilt > 0 && !(std::abs(tilt(d)) <= weights_.max_tilt);
 }
 
 }  // namespace prec::world

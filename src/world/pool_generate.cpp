@@ -35,6 +35,9 @@ struct Reader {
       throw Error(msg(where, ": key '", key, "' is not a number"));
     }
   }
+  double numOr(const std::string& key, double fallback) const {
+    return node[key] ? num(key) : fallback;
+  }
   Range range(const std::string& key) const {
     YAML::Node r = at(key);
     if (!r.IsSequence() || r.size() != 2)
@@ -49,8 +52,9 @@ struct Reader {
 MpcBehaviourSettings readTier(const Reader& env, const std::string& tier) {
   MpcBehaviourSettings s;
   Reader w = env.sub("weights");
-  s.weights = {w.num("vel"),  w.num("lateral"), w.num("height"),       w.num("upright"),
-               w.num("ctrl"), w.num("smooth"),  w.num("fall_penalty"), w.num("max_tilt")};
+  s.weights = {w.num("vel"),          w.num("lateral"),  w.num("height"),
+               w.num("upright"),      w.num("ctrl"),     w.num("smooth"),
+               w.num("fall_penalty"), w.num("max_tilt"), w.numOr("progress", 0.0)};
   s.target_height = env.num("target_height");
   Reader t = env.sub(tier);
   Reader p = t.sub("planner");
@@ -73,16 +77,16 @@ std::string settingsJson(const MpcBehaviourSettings& s) {
   const auto& p = s.planner;
   const auto& w = s.weights;
   auto range = [](Range r) { return msg("[", r.lo, ",", r.hi, "]"); };
-  return msg("{\"planner\":{\"horizon\":", p.horizon, ",\"knots\":", p.knots,
-             ",\"samples\":", p.samples, ",\"noise\":", p.noise, ",\"temperature\":", p.temperature,
-             ",\"substeps\":", p.substeps, ",\"euler\":", p.euler ? "true" : "false",
-             "},\"weights\":{\"vel\":", w.vel, ",\"lateral\":", w.lateral, ",\"height\":", w.height,
-             ",\"upright\":", w.upright, ",\"ctrl\":", w.ctrl, ",\"smooth\":", w.smooth,
-             ",\"fall_penalty\":", w.fall_penalty, ",\"max_tilt\":", w.max_tilt,
-             "},\"target_height\":", s.target_height, ",\"speed\":", range(s.speed),
-             ",\"lean\":", range(s.lean), ",\"ctrl_scale\":", range(s.ctrl_scale),
-             ",\"smooth_scale\":", range(s.smooth_scale), ",\"action_noise\":", s.action_noise,
-             "}");
+  return msg(
+      "{\"planner\":{\"horizon\":", p.horizon, ",\"knots\":", p.knots, ",\"samples\":", p.samples,
+      ",\"noise\":", p.noise, ",\"temperature\":", p.temperature, ",\"substeps\":", p.substeps,
+      ",\"euler\":", p.euler ? "true" : "false", "},\"weights\":{\"vel\":", w.vel,
+      ",\"lateral\":", w.lateral, ",\"height\":", w.height, ",\"upright\":", w.upright,
+      ",\"ctrl\":", w.ctrl, ",\"smooth\":", w.smooth, ",\"fall_penalty\":", w.fall_penalty,
+      ",\"max_tilt\":", w.max_tilt, ",\"progress\":", w.progress, ",\"max_height\":", w.max_height,
+      "},\"target_height\":", s.target_height, ",\"speed\":", range(s.speed),
+      ",\"lean\":", range(s.lean), ",\"ctrl_scale\":", range(s.ctrl_scale),
+      ",\"smooth_scale\":", range(s.smooth_scale), ",\"action_noise\":", s.action_noise, "}");
 }
 
 }  // namespace
@@ -116,6 +120,7 @@ std::array<int, 3> parseMix(const std::string& text) {
 EpisodeStats runEpisode(Env& env, Behaviour& behaviour, std::uint64_t seed, int max_steps) {
   EpisodeStats s;
   env.reset(seed);
+  const double x0 = env.xPosition();
   behaviour.beginEpisode(mixSeed(seed));
   for (int t = 0; t < max_steps; ++t) {
     StepResult r = env.step(behaviour.act(env));
@@ -124,7 +129,19 @@ EpisodeStats runEpisode(Env& env, Behaviour& behaviour, std::uint64_t seed, int 
     if (r.terminated) s.fell = true;
     if (r.terminated || r.truncated) break;
   }
+  s.distance = env.xPosition() - x0;
   return s;
+}
+
+std::unique_ptr<Behaviour> makeTierBehaviour(const Env& env, const std::string& yaml_path, int tier,
+                                             int threads) {
+  if (tier == 0) return std::make_unique<RandomBehaviour>(env);
+  if (tier != 1 && tier != 2) throw Error(msg("tier: value ", tier, " is not 0, 1 or 2"));
+  GeneratorConfig cfg =
+      loadGeneratorConfig(yaml_path.empty() ? defaultPoolConfig() : yaml_path, env.name());
+  MpcBehaviourSettings s = tier == 1 ? cfg.medium : cfg.expert;
+  s.planner.threads = threads;
+  return std::make_unique<MpcBehaviour>(env, s);
 }
 
 double d4rlScore(const std::string& env, double ret) {
@@ -152,8 +169,8 @@ data::Pool generatePool(const GenerateOptions& o,
   pool.env = o.env;
   pool.obs_dim = env->obsDim();
   pool.act_dim = env->actDim();
-  pool.nq = env->model()->nq;
-  pool.nv = env->model()->nv;
+  pool.nq = o.infos ? env->model()->nq : 0;
+  pool.nv = o.infos ? env->model()->nv : 0;
   pool.segment_length = o.segment_length;
   pool.seed = o.seed;
   pool.code_version = data::codeVersion();
@@ -183,8 +200,10 @@ data::Pool generatePool(const GenerateOptions& o,
       data::Episode e{static_cast<std::int64_t>(pool.size()), 0, static_cast<data::Tier>(tier), 0};
       for (bool done = false; !done;) {
         const mjData* d = env->data();
-        pool.qpos.insert(pool.qpos.end(), d->qpos, d->qpos + pool.nq);
-        pool.qvel.insert(pool.qvel.end(), d->qvel, d->qvel + pool.nv);
+        if (o.infos) {
+          pool.qpos.insert(pool.qpos.end(), d->qpos, d->qpos + pool.nq);
+          pool.qvel.insert(pool.qvel.end(), d->qvel, d->qvel + pool.nv);
+        }
         Eigen::VectorXd a = behaviour->act(*env);
         StepResult r = env->step(a);
         ++used;

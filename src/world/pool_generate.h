@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "data/pool.h"
@@ -31,6 +32,9 @@ struct GenerateOptions {
   int threads = 2;
   int segment_length = 50;
   std::string config_path;  // empty: defaultPoolConfig()
+  // Store infos/qpos and infos/qvel (float64 MuJoCo state before each step). Optional in
+  // D4RL and unread by the product; off by default, it is ~40% of a pool's size.
+  bool infos = false;
 };
 
 // Parses "1:2:2" (three non-negative integers, not all zero); throws naming the value.
@@ -46,8 +50,13 @@ struct EpisodeStats {
   double ret = 0;
   int length = 0;
   bool fell = false;
+  double distance = 0;  // torso x displacement over the episode, m
 };
 EpisodeStats runEpisode(Env& env, Behaviour& behaviour, std::uint64_t seed, int max_steps);
+
+// The tier's behaviour (1 medium, 2 expert) as config/pools.yaml (or yaml_path) sets it.
+std::unique_ptr<Behaviour> makeTierBehaviour(const Env& env, const std::string& yaml_path, int tier,
+                                             int threads);
 
 // D4RL-normalised score 100 (R - R_random) / (R_expert - R_random), FACTS.md references.
 double d4rlScore(const std::string& env, double ret);

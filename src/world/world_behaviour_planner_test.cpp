@@ -113,7 +113,7 @@ TEST(MppiPlanner, KeepsTheHopperUpLongerThanRandomActions) {
   EXPECT_FALSE(fell) << "the planner fell after " << planned.size() << " steps";
 }
 
-TEST(PlannerTask, MaxTiltTurnsAFlippedCheetahIntoAFall) {
+TEST(PlannerTask, MaxTiltFlagsAFlippedCheetah) {
   auto env = makeEnv("halfcheetah");
   env->reset(0);
   mjData* d = env->data();
@@ -122,10 +122,12 @@ TEST(PlannerTask, MaxTiltTurnsAFlippedCheetahIntoAFall) {
   PlannerTask lenient("halfcheetah", w, TaskStyle{});
   w.max_tilt = 0.8;
   PlannerTask strict("halfcheetah", w, TaskStyle{});
-  EXPECT_TRUE(strict.healthy(env->model(), d));
+  EXPECT_FALSE(strict.overTilted(d));
   d->qpos[2] = 3.1;  // on its back
   EXPECT_TRUE(lenient.healthy(env->model(), d)) << "halfcheetah's own rule never fails";
-  EXPECT_FALSE(strict.healthy(env->model(), d));
+  EXPECT_TRUE(strict.healthy(env->model(), d)) << "max_tilt is the planner's, not the env's";
+  EXPECT_FALSE(lenient.overTilted(d));
+  EXPECT_TRUE(strict.overTilted(d));
   // The upright term grows with the tilt.
   std::vector<double> u(6, 0.0);
   const double flipped =

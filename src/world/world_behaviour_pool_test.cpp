@@ -43,10 +43,14 @@ GenerateOptions tinyOptions(const std::string& config, std::uint64_t seed) {
 
 TEST(PoolGenerate, SameSeedGivesIdenticalDatasets) {
   std::string config = writeTinyConfig();
-  data::Pool a = generatePool(tinyOptions(config, 4));
-  GenerateOptions one_thread = tinyOptions(config, 4);
+  GenerateOptions with_infos = tinyOptions(config, 4);
+  with_infos.infos = true;
+  data::Pool a = generatePool(with_infos);
+  GenerateOptions one_thread = with_infos;
   one_thread.threads = 1;
   data::Pool b = generatePool(one_thread);
+  ASSERT_EQ(a.nq, 6);
+  ASSERT_EQ(a.qpos.size(), a.size() * 6u);
   data::Pool c = generatePool(tinyOptions(config, 5));
   EXPECT_EQ(a.observations, b.observations);
   EXPECT_EQ(a.actions, b.actions);
@@ -68,7 +72,10 @@ TEST(PoolGenerate, SplitsTheBudgetByTierAndWritesAValidFile) {
   EXPECT_EQ(per_tier[0], 30u);
   EXPECT_EQ(per_tier[1], 60u);
   EXPECT_EQ(per_tier[2], 60u);
-  EXPECT_EQ(p.nq, 6);
+  // infos/qpos and infos/qvel are left out unless GenerateOptions::infos asks for them.
+  EXPECT_EQ(p.nq, 0);
+  EXPECT_EQ(p.nv, 0);
+  EXPECT_TRUE(p.qpos.empty() && p.qvel.empty());
   // Every episode ends on a terminal or a timeout, and the next observation of a step is
   // the observation of the following step inside an episode.
   for (const auto& e : p.episodes) {
