@@ -142,6 +142,32 @@ void BM_HeadStep(benchmark::State& state) {
          threads);
 }
 
+// The same step as the M-step runs it (learning/reward_heads): each member reads the shared
+// minibatch in place (forwardNoCopy), its own segment mean / BCE / backward, no dX of the
+// first layer. Counted FLOPs as above.
+void BM_HeadStepNoCopy(benchmark::State& state) {
+  const int threads = int(state.range(0));
+  setBlasThreads(threads);
+  const Index segments = 256, T = 50, n = segments * T;
+  Ensemble ens(MlpConfig{{128, 128, 128, 1}, 0.1}, 3, 3);
+  const Matrix x = Matrix::Random(128, n);
+  Vector labels = Vector::Ones(segments), weights = Vector::Ones(segments);
+  Matrix score(1, segments), dScore(1, segments), dStep(1, n);
+  auto step = [&] {
+    for (int m = 0; m < ens.size(); ++m) {
+      Mlp& net = ens.member(m);
+      segmentMeanForward<float>(net.forwardNoCopy(x, true), T, score);
+      benchmark::DoNotOptimize(bceWithLogits<float>(score, labels, weights, dScore));
+      segmentMeanBackward<float>(dScore, T, dStep);
+      net.backward(dStep);
+    }
+  };
+  step();
+  const Timer start;
+  for (auto _ : state) step();
+  report(state, 3 * trainFlops(ens.member(0), n, false), start, threads);
+}
+
 // One IQL-sized network step (one of the Q/V nets): 14-256-256-256-1 at batch 256.
 void BM_IqlNetStep(benchmark::State& state) {
   const int threads = int(state.range(0));
@@ -166,6 +192,7 @@ BENCHMARK(BM_SprStep)->Args({1, 0})->Args({2, 0})->Args({2, 1})->MinTime(0.5);
 BENCHMARK(BM_HeadStep)->Args({1, 0})->Args({2, 0})->MinTime(1.0);
 // Chunk sweep, single thread (the EM benchmark's setting).
 BENCHMARK(BM_HeadStep)->Args({1, 256})->Args({1, 512})->Args({1, 2048})->MinTime(1.0);
+BENCHMARK(BM_HeadStepNoCopy)->Arg(1)->MinTime(1.0);
 BENCHMARK(BM_IqlNetStep)->Arg(1)->Arg(2)->MinTime(0.3);
 
 }  // namespace
