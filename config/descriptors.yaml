@@ -6,9 +6,9 @@ descriptors:
   eps: 1.0e-3
   hopper:
     rate_tau: 0.03
-    energy: {center: -1.2708, scale: 0.64689}
-    posture: {center: -2.9873, scale: 0.40704}
-    gait: {center: -3.2617, scale: 0.46912}
+    energy: {center: -1.4584, scale: 0.62641}
+    posture: {center: -2.8135, scale: 0.35821}
+    gait: {center: -3.5773, scale: 0.47094}
   walker2d:
     rate_tau: 0.03
     energy: {center: 0.10376, scale: 0.40593}
