@@ -16,10 +16,10 @@ descriptors:
     gait: {center: -2.4297, scale: 0.22962}
   halfcheetah:
     rate_tau: 0.1
-    target_speed: 1.7838
-    posture: {center: -0.31465, scale: 0.64427}
-    direction: {center: -1.693, scale: 0.73007}
-    speed: {center: 0.19642, scale: 0.2512}
+    target_speed: 3.3612
+    posture: {center: -0.25849, scale: 0.61913}
+    direction: {center: -2.17, scale: 0.94151}
+    speed: {center: 0.50034, scale: 0.34879}
   ant:
     rate_tau: 0.1
     target_speed: 0.41445
