@@ -22,7 +22,7 @@ descriptors:
     speed: {center: 0.50034, scale: 0.34879}
   ant:
     rate_tau: 0.1
-    target_speed: 0.41445
-    posture: {center: -0.43834, scale: 0.67553}
-    direction: {center: -1.4556, scale: 0.6007}
-    speed: {center: -0.44266, scale: 0.28387}
+    target_speed: 0.7544
+    posture: {center: -0.24948, scale: 0.58841}
+    direction: {center: -1.669, scale: 0.67247}
+    speed: {center: -0.44368, scale: 0.26514}
