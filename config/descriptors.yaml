@@ -11,9 +11,9 @@ descriptors:
     gait: {center: -3.5773, scale: 0.47094}
   walker2d:
     rate_tau: 0.03
-    energy: {center: 0.10376, scale: 0.40593}
-    posture: {center: -1.6999, scale: 0.4194}
-    gait: {center: -2.4297, scale: 0.22962}
+    energy: {center: 0.34415, scale: 0.31334}
+    posture: {center: -1.6133, scale: 0.34089}
+    gait: {center: -2.4877, scale: 0.22563}
   halfcheetah:
     rate_tau: 0.1
     target_speed: 3.3612
