@@ -11,3 +11,10 @@ file(GLOB PREC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.c
 add_executable(prec ${PREC_CLI_SOURCES})
 target_link_libraries(prec prec_core)
 prec_set_flags(prec)
+
+# Flag parsing has its own gtest (cli/flags.cpp is linked alone, without the commands).
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(prec_cli_flags_test test/cli_flags_test.cpp cli/flags.cpp TIMEOUT 60)
+  target_link_libraries(prec_cli_flags_test prec_core gtest_main)
+  prec_set_flags(prec_cli_flags_test)
+endif()

@@ -3,7 +3,6 @@
 #include <exception>
 
 #include "command.h"
-#include "util/error.h"
 
 namespace prec::cli {
 
@@ -19,74 +18,6 @@ bool registerCommand(const Command& command) {
 
 const std::map<std::string, Command>& commands() {
   return registry();
-}
-
-Flags::Flags(const std::vector<std::string>& args, std::size_t first) {
-  for (std::size_t i = first; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a.rfind("--", 0) == 0) {
-      std::string key = a.substr(2);
-      auto eq = key.find('=');
-      if (eq != std::string::npos) {
-        values_[key.substr(0, eq)] = key.substr(eq + 1);
-      } else if (i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0) {
-        values_[key] = args[++i];
-      } else {
-        values_[key] = "true";
-      }
-    } else {
-      positional_.push_back(a);
-    }
-  }
-}
-
-bool Flags::has(const std::string& key) const {
-  asked_.insert(key);
-  return values_.count(key) > 0;
-}
-
-std::string Flags::get(const std::string& key, const std::string& fallback) const {
-  asked_.insert(key);
-  auto it = values_.find(key);
-  return it == values_.end() ? fallback : it->second;
-}
-
-std::string Flags::require(const std::string& key) const {
-  asked_.insert(key);
-  auto it = values_.find(key);
-  if (it == values_.end()) throw Error(msg("missing required flag --", key));
-  return it->second;
-}
-
-long long Flags::getInt(const std::string& key, long long fallback) const {
-  if (!has(key)) return fallback;
-  const std::string v = get(key, "");
-  try {
-    std::size_t used = 0;
-    long long x = std::stoll(v, &used);
-    if (used != v.size()) throw std::invalid_argument(v);
-    return x;
-  } catch (const std::exception&) {
-    throw Error(msg("flag --", key, ": '", v, "' is not an integer"));
-  }
-}
-
-double Flags::getDouble(const std::string& key, double fallback) const {
-  if (!has(key)) return fallback;
-  const std::string v = get(key, "");
-  try {
-    std::size_t used = 0;
-    double x = std::stod(v, &used);
-    if (used != v.size()) throw std::invalid_argument(v);
-    return x;
-  } catch (const std::exception&) {
-    throw Error(msg("flag --", key, ": '", v, "' is not a number"));
-  }
-}
-
-void Flags::rejectUnknown() const {
-  for (const auto& [key, value] : values_)
-    if (!asked_.count(key)) throw Error(msg("unknown flag --", key, " (value '", value, "')"));
 }
 
 }  // namespace prec::cli

@@ -166,8 +166,8 @@ int runPool(const std::vector<std::string>& args) {
   return 2;
 }
 
-const bool kRegistered =
-    registerCommand({"pool", "generate, import, describe or probe trajectory pools", &runPool});
+const bool kRegistered = registerCommand(
+    {"pool", "generate, import, describe or probe trajectory pools", &runPool, kUsage});
 
 }  // namespace
 }  // namespace prec::cli
