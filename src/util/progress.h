@@ -16,6 +16,7 @@ class ProgressBar {
   void set(std::uint64_t done);
   void setNote(const std::string& note);  // short text shown after the bar, e.g. a loss
   void finish();
+  bool isTty() const { return tty_; }
 
  private:
   void draw(bool force);

@@ -7,10 +7,22 @@
 
 namespace prec::world {
 
+namespace {
+std::unique_ptr<LinearPolicy> loadPrior(const Env& env, const std::string& path) {
+  if (path.empty()) return nullptr;
+  auto p = std::make_unique<LinearPolicy>(loadLinearPolicy(path));
+  if (p->env != env.name() || p->obsDim() != env.obsDim() || p->actDim() != env.actDim())
+    throw Error(msg(path, ": prior is for ", p->env, " (", p->actDim(), "x", p->obsDim(),
+                    "), the env is ", env.name(), " (", env.actDim(), "x", env.obsDim(), ")"));
+  return p;
+}
+}  // namespace
+
 MpcBehaviour::MpcBehaviour(const Env& env, const MpcBehaviourSettings& settings)
     : env_(env.name()),
       settings_(settings),
-      planner_(env.model(), env.dt(), settings.planner),
+      prior_(loadPrior(env, settings.prior)),
+      planner_(env.model(), env.dt(), settings.planner, prior_.get()),
       task_(std::make_unique<PlannerTask>(env_, settings.weights, TaskStyle{})) {
   ctrlRange(env.model(), &lo_, &hi_);
 }

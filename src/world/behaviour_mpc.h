@@ -9,6 +9,7 @@
 #include <string>
 
 #include "world/behaviour.h"
+#include "world/linear_policy.h"
 #include "world/planner_mppi.h"
 #include "world/planner_task.h"
 
@@ -28,6 +29,7 @@ struct MpcBehaviourSettings {
   Range ctrl_scale{1, 1};    // drawn log-uniformly
   Range smooth_scale{1, 1};  // drawn log-uniformly
   double action_noise = 0;   // std of the noise added to the executed action (ctrl units)
+  std::string prior;         // linear-policy file the planner samples around; empty: none
 };
 
 class MpcBehaviour : public Behaviour {
@@ -41,6 +43,7 @@ class MpcBehaviour : public Behaviour {
  private:
   std::string env_;
   MpcBehaviourSettings settings_;
+  std::unique_ptr<LinearPolicy> prior_;  // before planner_, which points at it
   MppiPlanner planner_;
   std::unique_ptr<PlannerTask> task_;
   std::mt19937_64 rng_;

@@ -27,7 +27,7 @@ void copyIn(const char* field, const std::string& env, const std::vector<double>
 MujocoEnv::MujocoEnv(RobotSpec spec)
     : spec_(std::move(spec)), model_(loadModelFromString(spec_.name, spec_.xml)) {
   data_ = makeData(model_.get());
-  obs_dim_ = model_->nq - spec_.obs_qpos_skip + model_->nv;
+  obs_dim_ = world::obsDim(spec_, model_.get());
   dt_ = model_->opt.timestep * spec_.frame_skip;
   mj_forward(model_.get(), data_.get());
 }
@@ -88,13 +88,8 @@ StepResult MujocoEnv::step(const Eigen::VectorXd& action) {
 }
 
 Eigen::VectorXd MujocoEnv::observation() const {
-  const mjModel* m = model_.get();
-  const mjData* d = data_.get();
   Eigen::VectorXd obs(obs_dim_);
-  int k = 0;
-  for (int i = spec_.obs_qpos_skip; i < m->nq; ++i) obs[k++] = d->qpos[i];
-  for (int i = 0; i < m->nv; ++i)
-    obs[k++] = std::clamp(d->qvel[i], -spec_.qvel_clip, spec_.qvel_clip);
+  observe(spec_, model_.get(), data_.get(), obs.data());
   return obs;
 }
 

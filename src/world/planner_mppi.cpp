@@ -17,7 +17,8 @@ void copyState(const mjModel* m, const mjData* src, mjData* dst) {
 }
 }  // namespace
 
-MppiPlanner::MppiPlanner(const mjModel* env_model, double env_dt, const PlannerSettings& s)
+MppiPlanner::MppiPlanner(const mjModel* env_model, double env_dt, const PlannerSettings& s,
+                         const LinearPolicy* prior)
     : settings_(s),
       model_(mj_copyModel(nullptr, env_model)),
       nu_(env_model->nu),
@@ -33,6 +34,19 @@ MppiPlanner::MppiPlanner(const mjModel* env_model, double env_dt, const PlannerS
   for (int w = 0; w < workers_.threads(); ++w) data_.push_back(makeData(model_.get()));
   knot_spacing_ = static_cast<double>(s.horizon) / (s.knots - 1);
   ctrlRange(env_model, &lo_, &hi_);
+  prior_ = prior;
+  if (prior_ && prior_->actDim() != nu_)
+    throw Error(msg("planner prior for ", prior_->env, ": action dim ", prior_->actDim(),
+                    ", the model has ", nu_));
+  // Open loop the knots are the controls; around a prior they are a residual that may undo
+  // the prior's action anywhere in the range.
+  residual_lo_ = lo_;
+  residual_hi_ = hi_;
+  if (prior_)
+    for (int j = 0; j < nu_; ++j) {
+      residual_lo_[j] = lo_[j] - hi_[j];
+      residual_hi_[j] = hi_[j] - lo_[j];
+    }
   candidates_.resize(static_cast<std::size_t>(s.samples) * s.knots * nu_);
   costs_.resize(s.samples);
   reset(0);
@@ -51,6 +65,16 @@ double MppiPlanner::control(const double* knots, double s, int j) const {
   return (1 - f) * knots[k0 * nu_ + j] + f * knots[(k0 + 1) * nu_ + j];
 }
 
+void MppiPlanner::priorAction(const mjData* d, const PlannerTask& task, double* obs,
+                              double* base) const {
+  if (!prior_) {
+    std::fill_n(base, nu_, 0.0);
+    return;
+  }
+  observe(task.spec(), model_.get(), d, obs);
+  prior_->act(obs, base);
+}
+
 void MppiPlanner::rollout(int sample, int worker, const mjData* start, const PlannerTask& task) {
   const mjModel* m = model_.get();
   mjData* d = data_[worker].get();
@@ -59,13 +83,20 @@ void MppiPlanner::rollout(int sample, int worker, const mjData* start, const Pla
   const int substeps = settings_.substeps > 0
                            ? settings_.substeps
                            : static_cast<int>(std::lround(env_dt_ / m->opt.timestep));
-  std::vector<double> u(nu_), prev(last_ctrl_);
+  std::vector<double> u(nu_), prev(last_ctrl_), base(nu_), obs(prior_ ? prior_->obsDim() : 0);
   double cost = 0;
   for (int t = 0; t < settings_.horizon; ++t) {
-    for (int j = 0; j < nu_; ++j) u[j] = d->ctrl[j] = control(knots, t, j);
+    priorAction(d, task, obs.data(), base.data());
+    for (int j = 0; j < nu_; ++j)
+      u[j] = d->ctrl[j] = std::clamp(base[j] + control(knots, t, j), lo_[j], hi_[j]);
     const double x_before = d->qpos[0];
     for (int k = 0; k < substeps; ++k) mj_step(m, d);
     cost += task.stepCost(m, d, x_before, env_dt_, u.data(), prev.data());
+    if (settings_.residual_weight > 0)
+      for (int j = 0; j < nu_; ++j) {
+        const double r = u[j] - base[j];
+        cost += settings_.residual_weight * r * r;
+      }
     if (!task.healthy(m, d)) {
       cost += task.weights().fall_penalty * (settings_.horizon - t);
       break;
@@ -87,7 +118,10 @@ Eigen::VectorXd MppiPlanner::act(const mjData* d, const PlannerTask& task) {
       for (int j = 0; j < nu_; ++j) {
         double half = 0.5 * (hi_[j] - lo_[j]);
         double eps = i == 0 ? 0.0 : settings_.noise * half * normal(rng_);
-        c[k * nu_ + j] = std::clamp(nominal_[k * nu_ + j] + eps, lo_[j], hi_[j]);
+        c[k * nu_ + j] = std::clamp(nominal_[k * nu_ + j] + eps, residual_lo_[j], residual_hi_[j]);
+        // Around a prior, candidate 1 is the prior alone: a drifted residual can always be
+        // dropped. (Its noise is still drawn, so the other candidates do not change.)
+        if (prior_ && i == 1) c[k * nu_ + j] = 0.0;
       }
   }
   workers_.run(settings_.samples, [&](int i, int w) { rollout(i, w, d, task); });
@@ -114,11 +148,15 @@ Eigen::VectorXd MppiPlanner::act(const mjData* d, const PlannerTask& task) {
   for (double& q : mean) q /= total;
 
   Eigen::VectorXd a(nu_);
-  for (int j = 0; j < nu_; ++j) a[j] = control(mean.data(), 0, j);
+  std::vector<double> base(nu_), obs(prior_ ? prior_->obsDim() : 0);
+  priorAction(d, task, obs.data(), base.data());
+  for (int j = 0; j < nu_; ++j)
+    a[j] = std::clamp(base[j] + control(mean.data(), 0, j), lo_[j], hi_[j]);
   // Warm start: the nominal for the next step is this plan shifted by one env step.
   for (int k = 0; k < nk; ++k)
     for (int j = 0; j < nu_; ++j)
-      nominal_[k * nu_ + j] = control(mean.data(), k * knot_spacing_ + 1, j);
+      nominal_[k * nu_ + j] =
+          (prior_ ? settings_.residual_decay : 1.0) * control(mean.data(), k * knot_spacing_ + 1, j);
   for (int j = 0; j < nu_; ++j) last_ctrl_[j] = a[j];
   return a;
 }

@@ -6,12 +6,16 @@
 // lambda = temperature * (S of the best quarter - S_min), and moves the nominal to the weighted
 // mean. The nominal is then shifted by one env step: the warm start for the next call. temperature
 // -> 0 is predictive sampling (keep the best candidate).
+// With a prior policy the knots are a residual: every rollout step applies
+// clip(prior(obs_t) + knots(t)), so the rollouts are closed-loop around the prior and the
+// nominal (candidate 0, residual zero at the start) is the prior itself.
 #include <cstdint>
 #include <random>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "world/linear_policy.h"
 #include "world/mujoco_handles.h"
 #include "world/planner_task.h"
 #include "world/rollout_workers.h"
@@ -26,13 +30,21 @@ struct PlannerSettings {
   double temperature = 0.1;  // MPPI lambda relative to the cost spread
   int substeps = 0;          // mj_steps per env step when planning; 0: the env's frame skip
   bool euler = false;        // plan with the (cheaper) Euler integrator
+  // Around a prior: cost per rollout step of |residual|^2, which anchors the plan to the prior
+  // (short rollouts cannot see a gait broken by a residual that pays off within the horizon).
+  double residual_weight = 0;
+  // Around a prior: the warm-started residual is multiplied by this each env step. Without it
+  // the kept best-of-N residual is a random walk that drifts away from the prior's gait.
+  double residual_decay = 1;
   int threads = 2;
 };
 
 class MppiPlanner {
  public:
   // env_model is copied (and coarsened as the settings say); env_dt is the env step.
-  MppiPlanner(const mjModel* env_model, double env_dt, const PlannerSettings& settings);
+  // prior (may be null) must outlive the planner.
+  MppiPlanner(const mjModel* env_model, double env_dt, const PlannerSettings& settings,
+              const LinearPolicy* prior = nullptr);
 
   const PlannerSettings& settings() const { return settings_; }
   // Clears the plan (zero controls) and reseeds the sampling noise.
@@ -45,6 +57,8 @@ class MppiPlanner {
   void rollout(int sample, int worker, const mjData* start, const PlannerTask& task);
   // Control j at env step s of the plan with the given knots (knots_ x nu, row-major).
   double control(const double* knots, double s, int j) const;
+  // The prior's action at state d into base (zeros without a prior).
+  void priorAction(const mjData* d, const PlannerTask& task, double* obs, double* base) const;
 
   PlannerSettings settings_;
   ModelPtr model_;
@@ -53,6 +67,8 @@ class MppiPlanner {
   double env_dt_;
   double knot_spacing_;  // env steps between knots
   std::vector<double> lo_, hi_;
+  std::vector<double> residual_lo_, residual_hi_;  // the knots' clip range
+  const LinearPolicy* prior_;
   std::vector<double> nominal_;     // knots x nu
   std::vector<double> candidates_;  // samples x knots x nu
   std::vector<double> costs_;

@@ -55,6 +55,7 @@ class PlannerTask {
   const std::string& env() const { return env_; }
   const TaskWeights& weights() const { return weights_; }
   const TaskStyle& style() const { return style_; }
+  const RobotSpec& spec() const { return spec_; }
   // Cost of one env step that moved the torso from x_before; u and u_prev have model->nu.
   double stepCost(const mjModel* m, const mjData* d, double x_before, double dt, const double* u,
                   const double* u_prev) const;

@@ -52,9 +52,16 @@ struct Reader {
 MpcBehaviourSettings readTier(const Reader& env, const std::string& tier) {
   MpcBehaviourSettings s;
   Reader w = env.sub("weights");
-  s.weights = {w.num("vel"),          w.num("lateral"),  w.num("height"),
-               w.num("upright"),      w.num("ctrl"),     w.num("smooth"),
-               w.num("fall_penalty"), w.num("max_tilt"), w.numOr("progress", 0.0)};
+  s.weights.vel = w.num("vel");
+  s.weights.lateral = w.num("lateral");
+  s.weights.height = w.num("height");
+  s.weights.upright = w.num("upright");
+  s.weights.ctrl = w.num("ctrl");
+  s.weights.smooth = w.num("smooth");
+  s.weights.fall_penalty = w.num("fall_penalty");
+  s.weights.max_tilt = w.num("max_tilt");
+  s.weights.max_height = w.numOr("max_height", 0.0);
+  s.weights.progress = w.numOr("progress", 0.0);
   s.target_height = env.num("target_height");
   Reader t = env.sub(tier);
   Reader p = t.sub("planner");
@@ -65,11 +72,18 @@ MpcBehaviourSettings readTier(const Reader& env, const std::string& tier) {
   s.planner.temperature = p.num("temperature");
   s.planner.substeps = static_cast<int>(p.num("substeps"));
   s.planner.euler = p.num("euler") != 0;
+  s.planner.residual_weight = p.numOr("residual_weight", 0.0);
+  s.planner.residual_decay = p.numOr("residual_decay", 1.0);
   s.speed = t.range("speed");
   s.lean = t.range("lean");
   s.ctrl_scale = t.range("ctrl_scale");
   s.smooth_scale = t.range("smooth_scale");
   s.action_noise = t.num("action_noise");
+  if (t.node["prior"]) {
+    // Relative prior paths are read from the source tree, like the default config.
+    s.prior = t.at("prior").as<std::string>();
+    if (!s.prior.empty() && s.prior[0] != '/') s.prior = msg(PREC_SOURCE_DIR, "/", s.prior);
+  }
   return s;
 }
 
@@ -77,16 +91,17 @@ std::string settingsJson(const MpcBehaviourSettings& s) {
   const auto& p = s.planner;
   const auto& w = s.weights;
   auto range = [](Range r) { return msg("[", r.lo, ",", r.hi, "]"); };
-  return msg(
-      "{\"planner\":{\"horizon\":", p.horizon, ",\"knots\":", p.knots, ",\"samples\":", p.samples,
-      ",\"noise\":", p.noise, ",\"temperature\":", p.temperature, ",\"substeps\":", p.substeps,
-      ",\"euler\":", p.euler ? "true" : "false", "},\"weights\":{\"vel\":", w.vel,
-      ",\"lateral\":", w.lateral, ",\"height\":", w.height, ",\"upright\":", w.upright,
-      ",\"ctrl\":", w.ctrl, ",\"smooth\":", w.smooth, ",\"fall_penalty\":", w.fall_penalty,
-      ",\"max_tilt\":", w.max_tilt, ",\"progress\":", w.progress, ",\"max_height\":", w.max_height,
-      "},\"target_height\":", s.target_height, ",\"speed\":", range(s.speed),
-      ",\"lean\":", range(s.lean), ",\"ctrl_scale\":", range(s.ctrl_scale),
-      ",\"smooth_scale\":", range(s.smooth_scale), ",\"action_noise\":", s.action_noise, "}");
+  return msg("{\"planner\":{\"horizon\":", p.horizon, ",\"knots\":", p.knots,
+             ",\"samples\":", p.samples, ",\"noise\":", p.noise, ",\"temperature\":", p.temperature,
+             ",\"substeps\":", p.substeps, ",\"euler\":", p.euler ? "true" : "false",
+             "},\"weights\":{\"vel\":", w.vel, ",\"lateral\":", w.lateral, ",\"height\":", w.height,
+             ",\"upright\":", w.upright, ",\"ctrl\":", w.ctrl, ",\"smooth\":", w.smooth,
+             ",\"fall_penalty\":", w.fall_penalty, ",\"max_tilt\":", w.max_tilt,
+             ",\"progress\":", w.progress, ",\"max_height\":", w.max_height,
+             "},\"target_height\":", s.target_height, ",\"speed\":", range(s.speed),
+             ",\"lean\":", range(s.lean), ",\"ctrl_scale\":", range(s.ctrl_scale),
+             ",\"smooth_scale\":", range(s.smooth_scale), ",\"action_noise\":", s.action_noise,
+             ",\"prior\":\"", s.prior, "\"}");
 }
 
 }  // namespace

@@ -1,6 +1,19 @@
 #include "world/robot_spec.h"
 
+#include <algorithm>
+
 namespace prec::world {
+
+int obsDim(const RobotSpec& spec, const mjModel* m) {
+  return m->nq - spec.obs_qpos_skip + m->nv;
+}
+
+void observe(const RobotSpec& spec, const mjModel* m, const mjData* d, double* out) {
+  int k = 0;
+  for (int i = spec.obs_qpos_skip; i < m->nq; ++i) out[k++] = d->qpos[i];
+  for (int i = 0; i < m->nv; ++i)
+    out[k++] = std::clamp(d->qvel[i], -spec.qvel_clip, spec.qvel_clip);
+}
 
 RobotSpec planarWalkerSpec(const std::string& name, const char* xml) {
   RobotSpec s;

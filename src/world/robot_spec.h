@@ -27,6 +27,11 @@ struct RobotSpec {
   std::function<bool(const mjModel*, const mjData*)> healthy;
 };
 
+// The observation layout above, from any mjData of the spec's model (the env, or a planner's
+// rollout copy): writes obsDim(spec, m) values to out.
+int obsDim(const RobotSpec& spec, const mjModel* m);
+void observe(const RobotSpec& spec, const mjModel* m, const mjData* d, double* out);
+
 // Hopper and Walker2d share everything but the model and the health rule: frame skip 4,
 // obs qpos[1:] + clip(qvel, 10), reward weights 1 and 1e-3, reset noise U(+-5e-3).
 RobotSpec planarWalkerSpec(const std::string& name, const char* xml);

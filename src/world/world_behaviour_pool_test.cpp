@@ -110,6 +110,31 @@ TEST(PoolGenerate, ParsesMixAndConfigWithClearErrors) {
   for (const auto& env : envNames()) EXPECT_NO_THROW(loadGeneratorConfig(defaultPoolConfig(), env));
 }
 
+TEST(PoolGenerate, ReadsOptionalWeightsAndThePriorPath) {
+  // Each optional key lands in its own field (max_height was once filled from progress).
+  std::string path = msg(::testing::TempDir(), "/prec_pools_opt_", getpid(), ".yaml");
+  {
+    std::ofstream out(path);
+    out << "hopper:\n"
+           "  weights: {vel: 1, lateral: 0, height: 0, upright: 0, ctrl: 0, smooth: 0, "
+           "fall_penalty: 50, max_tilt: 0, max_height: 0.9, progress: 0.5}\n"
+           "  target_height: 1.1\n";
+    for (const char* tier : {"medium", "expert"})
+      out << "  " << tier << ":\n"
+          << (std::string(tier) == "expert" ? "    prior: data/priors/hopper.yaml\n" : "")
+          << "    planner: {horizon: 10, knots: 3, samples: 6, noise: 0.3, temperature: 0.1, "
+             "substeps: 2, euler: 1}\n"
+             "    speed: [0.5, 1.5]\n    lean: [0, 0]\n    ctrl_scale: [1, 1]\n"
+             "    smooth_scale: [1, 1]\n    action_noise: 0\n";
+  }
+  GeneratorConfig cfg = loadGeneratorConfig(path, "hopper");
+  EXPECT_DOUBLE_EQ(cfg.expert.weights.max_height, 0.9);
+  EXPECT_DOUBLE_EQ(cfg.expert.weights.progress, 0.5);
+  EXPECT_EQ(cfg.medium.prior, "");
+  EXPECT_EQ(cfg.expert.prior, msg(PREC_SOURCE_DIR, "/data/priors/hopper.yaml"));
+  std::remove(path.c_str());
+}
+
 TEST(PoolGenerate, D4rlScoreUsesTheReferenceReturns) {
   EXPECT_NEAR(d4rlScore("hopper", -20.272305), 0.0, 1e-9);
   EXPECT_NEAR(d4rlScore("hopper", 3234.3), 100.0, 1e-9);
