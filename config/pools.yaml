@@ -5,19 +5,25 @@
 # the noise added to executed actions. max_tilt > 0 makes the planner treat a larger tilt
 # as a fall (halfcheetah otherwise flips onto its back and stays there). Horizons are in env steps (dt 0.008 for hopper and
 # walker2d, 0.05 for halfcheetah and ant); substeps/euler set the coarser planning model.
+# prior (optional, per tier): a linear policy (data/priors/, made by `prec prior train`, see
+# config/priors.yaml) that every rollout runs in closed loop; the knots are then a residual on
+# top of it, multiplied by residual_decay each env step (default 1) and charged
+# residual_weight |r|^2 per step (default 0). Without a prior the knots are the controls.
 hopper:
-  weights: {vel: 5.0, lateral: 0.0, height: 5.0, upright: 10.0, ctrl: 0.01, smooth: 0.02, fall_penalty: 100.0, max_tilt: 0.0}
+  weights: {vel: 1.0, lateral: 0.0, height: 5.0, upright: 10.0, ctrl: 0.01, smooth: 0.02, fall_penalty: 100.0, max_tilt: 0.0}
   target_height: 1.1
   medium:
-    planner: {horizon: 80, knots: 5, samples: 12, noise: 0.3, temperature: 0.3, substeps: 2, euler: 1}
-    speed: [0.6, 1.2]
+    prior: data/priors/hopper.medium.yaml
+    planner: {horizon: 30, knots: 4, samples: 8, noise: 0.05, temperature: 0.0, substeps: 2, euler: 1, residual_decay: 0.5}
+    speed: [1.0, 2.0]
     lean: [-0.05, 0.05]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]
     action_noise: 0.1
   expert:
-    planner: {horizon: 80, knots: 5, samples: 24, noise: 0.3, temperature: 0.3, substeps: 2, euler: 1}
-    speed: [0.8, 1.6]
+    prior: data/priors/hopper.yaml
+    planner: {horizon: 30, knots: 4, samples: 8, noise: 0.05, temperature: 0.0, substeps: 2, euler: 1, residual_decay: 0.5}
+    speed: [1.6, 2.6]
     lean: [-0.05, 0.05]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]
@@ -50,7 +56,8 @@ halfcheetah:
     smooth_scale: [0.3, 3.0]
     action_noise: 0.1
   expert:
-    planner: {horizon: 12, knots: 6, samples: 32, noise: 1.0, temperature: 0.0, substeps: 5, euler: 1}
+    prior: data/priors/halfcheetah.yaml
+    planner: {horizon: 12, knots: 6, samples: 8, noise: 0.1, temperature: 0.0, substeps: 5, euler: 1, residual_decay: 0.5}
     speed: [8.0, 12.0]
     lean: [-0.1, 0.1]
     ctrl_scale: [0.3, 3.0]
