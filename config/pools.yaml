@@ -49,7 +49,7 @@ halfcheetah:
   weights: {vel: 1.0, lateral: 0.0, height: 0.0, upright: 5.0, ctrl: 0.05, smooth: 0.02, fall_penalty: 100.0, max_tilt: 0.8}
   target_height: 0.0
   medium:
-    planner: {horizon: 12, knots: 6, samples: 16, noise: 1.0, temperature: 0.0, substeps: 5, euler: 1}
+    planner: {horizon: 12, knots: 6, samples: 24, noise: 1.0, temperature: 0.0, substeps: 5, euler: 1}
     speed: [5.0, 9.0]
     lean: [-0.1, 0.1]
     ctrl_scale: [0.3, 3.0]
@@ -64,11 +64,11 @@ halfcheetah:
     smooth_scale: [0.3, 3.0]
     action_noise: 0.0
 ant:
-  weights: {vel: 1.0, lateral: 0.5, height: 5.0, upright: 20.0, ctrl: 0.5, smooth: 0.05, fall_penalty: 100.0, max_tilt: 0.3}
+  weights: {vel: 1.0, lateral: 0.5, height: 5.0, upright: 20.0, ctrl: 0.5, smooth: 0.05, fall_penalty: 100.0, max_tilt: 0.3, max_height: 0.9}
   target_height: 0.5
   medium:
-    planner: {horizon: 12, knots: 5, samples: 12, noise: 0.3, temperature: 0.0, substeps: 3, euler: 1}
-    speed: [0.8, 1.5]
+    planner: {horizon: 12, knots: 5, samples: 16, noise: 0.3, temperature: 0.0, substeps: 3, euler: 1}
+    speed: [1.0, 1.6]
     lean: [0.0, 0.0]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]
