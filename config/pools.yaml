@@ -22,7 +22,7 @@ hopper:
     action_noise: 0.1
   expert:
     prior: data/priors/hopper.yaml
-    planner: {horizon: 30, knots: 4, samples: 8, noise: 0.05, temperature: 0.0, substeps: 2, euler: 1, residual_decay: 0.5}
+    planner: {horizon: 30, knots: 4, samples: 8, noise: 0.03, temperature: 0.0, substeps: 2, euler: 1, residual_decay: 0.5}
     speed: [1.6, 2.6]
     lean: [-0.05, 0.05]
     ctrl_scale: [0.3, 3.0]
