@@ -6,9 +6,9 @@ descriptors:
   eps: 1.0e-3
   hopper:
     rate_tau: 0.03
-    energy: {center: -1.4584, scale: 0.62641}
-    posture: {center: -2.8135, scale: 0.35821}
-    gait: {center: -3.5773, scale: 0.47094}
+    energy: {center: -0.26939, scale: 0.29153}
+    posture: {center: -2.8645, scale: 0.25517}
+    gait: {center: -3.7275, scale: 0.26791}
   walker2d:
     rate_tau: 0.03
     energy: {center: 0.34415, scale: 0.31334}
