@@ -16,10 +16,10 @@ descriptors:
     gait: {center: -2.4877, scale: 0.22563}
   halfcheetah:
     rate_tau: 0.1
-    target_speed: 3.3612
-    posture: {center: -0.25849, scale: 0.61913}
-    direction: {center: -2.17, scale: 0.94151}
-    speed: {center: 0.50034, scale: 0.34879}
+    target_speed: 3.964
+    posture: {center: -0.24039, scale: 0.61097}
+    direction: {center: -2.4076, scale: 1.0523}
+    speed: {center: 0.57142, scale: 0.38582}
   ant:
     rate_tau: 0.1
     target_speed: 0.7544
