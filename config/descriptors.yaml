@@ -22,7 +22,7 @@ descriptors:
     speed: {center: 0.57142, scale: 0.38582}
   ant:
     rate_tau: 0.1
-    target_speed: 0.7544
-    posture: {center: -0.24948, scale: 0.58841}
-    direction: {center: -1.669, scale: 0.67247}
-    speed: {center: -0.44368, scale: 0.26514}
+    target_speed: 0.84256
+    posture: {center: -0.23878, scale: 0.58265}
+    direction: {center: -1.6068, scale: 0.63226}
+    speed: {center: -0.45401, scale: 0.26997}
