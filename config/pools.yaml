@@ -67,9 +67,8 @@ ant:
   weights: {vel: 1.0, lateral: 0.5, height: 5.0, upright: 20.0, ctrl: 0.5, smooth: 0.05, fall_penalty: 100.0, max_tilt: 0.3, max_height: 0.9}
   target_height: 0.5
   medium:
-    prior: data/priors/ant.medium.yaml
-    planner: {horizon: 12, knots: 4, samples: 8, noise: 0.05, temperature: 0.0, substeps: 3, euler: 1, residual_decay: 0.5}
-    speed: [1.0, 2.0]
+    planner: {horizon: 12, knots: 5, samples: 16, noise: 0.3, temperature: 0.0, substeps: 3, euler: 1}
+    speed: [1.0, 1.6]
     lean: [0.0, 0.0]
     ctrl_scale: [0.3, 3.0]
     smooth_scale: [0.3, 3.0]

@@ -4,7 +4,7 @@
 # as the paper does, so standing still is not a local optimum. iterations is our budget.
 # The trained policies are the planner's priors (config/pools.yaml `prior:`). Committed:
 # data/priors/hopper.yaml (these settings), hopper.medium.yaml (--iterations 100),
-# halfcheetah.yaml, ant.yaml (these settings) and ant.medium.yaml (--iterations 50). walker2d has
+# halfcheetah.yaml and ant.yaml (these settings). walker2d has
 # none: ARS with these and two other settings stayed under ~500 return (docs/pools.md), so its
 # tiers plan without a prior.
 hopper:      {iterations: 400, directions: 8,  top: 4,  step: 0.01,  noise: 0.025, reward_shift: 1.0, max_steps: 1000}
