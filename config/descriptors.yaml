@@ -22,7 +22,7 @@ descriptors:
     speed: {center: 0.57142, scale: 0.38582}
   ant:
     rate_tau: 0.1
-    target_speed: 0.84256
-    posture: {center: -0.23878, scale: 0.58265}
-    direction: {center: -1.6068, scale: 0.63226}
-    speed: {center: -0.45401, scale: 0.26997}
+    target_speed: 0.95942
+    posture: {center: -0.3638, scale: 0.63952}
+    direction: {center: -2.6039, scale: 1.0854}
+    speed: {center: 0.027056, scale: 0.45652}
