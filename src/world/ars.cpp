@@ -22,45 +22,23 @@ struct ObsSums {
 };
 
 struct TrainingEpisode {
+  EpisodeOutcome outcome;
   double shifted_return = 0;
-  double env_return = 0;
-  int length = 0;
   ObsSums obs;
 };
 
-TrainingEpisode runTrainingEpisode(Env& env, const LinearPolicy& p, std::uint64_t seed,
-                                   const ArsSettings& s) {
-  TrainingEpisode out;
-  const int n = env.obsDim();
-  out.obs.sum = Eigen::VectorXd::Zero(n);
-  out.obs.sq = Eigen::VectorXd::Zero(n);
-  Eigen::VectorXd obs = env.reset(seed);
-  Eigen::VectorXd u(env.actDim());
-  for (int t = 0; t < s.max_steps; ++t) {
-    out.obs.sum += obs;
-    out.obs.sq += obs.cwiseAbs2();
-    out.obs.count += 1;
-    p.act(obs.data(), u.data());
-    StepResult r = env.step(u);
-    out.env_return += r.reward;
-    out.shifted_return += r.reward - s.reward_shift;
-    ++out.length;
-    obs = std::move(r.obs);
-    if (r.terminated || r.truncated) break;
-  }
-  return out;
-}
-
-}  // namespace
-
-EpisodeOutcome runPolicyEpisode(Env& env, const LinearPolicy& p, std::uint64_t seed,
-                                int max_steps) {
+// The one episode loop: on_step(obs, reward) sees each step's observation (the one the policy
+// acted on) and the reward that step earned.
+template <typename OnStep>
+EpisodeOutcome policyEpisode(Env& env, const LinearPolicy& p, std::uint64_t seed, int max_steps,
+                             OnStep&& on_step) {
   EpisodeOutcome out;
   Eigen::VectorXd obs = env.reset(seed);
   Eigen::VectorXd u(env.actDim());
   for (int t = 0; t < max_steps; ++t) {
     p.act(obs.data(), u.data());
     StepResult r = env.step(u);
+    on_step(obs, r.reward);
     out.env_return += r.reward;
     ++out.length;
     obs = std::move(r.obs);
@@ -68,6 +46,28 @@ EpisodeOutcome runPolicyEpisode(Env& env, const LinearPolicy& p, std::uint64_t s
     if (r.terminated || r.truncated) break;
   }
   return out;
+}
+
+TrainingEpisode runTrainingEpisode(Env& env, const LinearPolicy& p, std::uint64_t seed,
+                                   const ArsSettings& s) {
+  TrainingEpisode e;
+  e.obs.sum = Eigen::VectorXd::Zero(env.obsDim());
+  e.obs.sq = Eigen::VectorXd::Zero(env.obsDim());
+  e.outcome =
+      policyEpisode(env, p, seed, s.max_steps, [&](const Eigen::VectorXd& obs, double reward) {
+        e.obs.sum += obs;
+        e.obs.sq += obs.cwiseAbs2();
+        e.obs.count += 1;
+        e.shifted_return += reward - s.reward_shift;
+      });
+  return e;
+}
+
+}  // namespace
+
+EpisodeOutcome runPolicyEpisode(Env& env, const LinearPolicy& p, std::uint64_t seed,
+                                int max_steps) {
+  return policyEpisode(env, p, seed, max_steps, [](const Eigen::VectorXd&, double) {});
 }
 
 void checkArsSettings(const ArsSettings& s) {
@@ -149,8 +149,8 @@ LinearPolicy trainArs(
       seen.sum += e.obs.sum;
       seen.sq += e.obs.sq;
       seen.count += e.obs.count;
-      report.rollout_return += e.env_return / episodes.size();
-      env_steps += e.length;
+      report.rollout_return += e.outcome.env_return / episodes.size();
+      env_steps += e.outcome.length;
     }
     policy.obs_mean = seen.sum / seen.count;
     for (int i = 0; i < n_obs; ++i) {

@@ -1,4 +1,6 @@
 // The planner's prior: the linear policy file, ARS training and the closed-loop planner.
+#include "util/eigen_warnings.h"  // before Eigen: GCC 12's false avx512 warning
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -110,7 +112,9 @@ TEST(Ars, ReportsEveryIterationAndEvaluatesOnSchedule) {
   for (int i = 0; i < 6; ++i) {
     EXPECT_EQ(reports[i].iteration, i + 1);
     EXPECT_EQ(reports[i].evaluated, (i + 1) % 3 == 0);
-    if (i > 0) EXPECT_GT(reports[i].env_steps, reports[i - 1].env_steps);
+    if (i > 0) {
+      EXPECT_GT(reports[i].env_steps, reports[i - 1].env_steps);
+    }
   }
 }
 
