@@ -155,8 +155,8 @@ Eigen::VectorXd MppiPlanner::act(const mjData* d, const PlannerTask& task) {
   // Warm start: the nominal for the next step is this plan shifted by one env step.
   for (int k = 0; k < nk; ++k)
     for (int j = 0; j < nu_; ++j)
-      nominal_[k * nu_ + j] =
-          (prior_ ? settings_.residual_decay : 1.0) * control(mean.data(), k * knot_spacing_ + 1, j);
+      nominal_[k * nu_ + j] = (prior_ ? settings_.residual_decay : 1.0) *
+                              control(mean.data(), k * knot_spacing_ + 1, j);
   for (int j = 0; j < nu_; ++j) last_ctrl_[j] = a[j];
   return a;
 }
