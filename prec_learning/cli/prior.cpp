@@ -22,7 +22,8 @@ const char* kUsage =
     "       prec prior eval FILE [--episodes 5] [--seed 100] [--steps 1000]\n";
 
 world::ArsSettings readSettings(const Flags& f, const std::string& env) {
-  const std::string path = f.get("config", "config/priors.yaml");
+  // Like pools.yaml, the default is the source tree's, so the command works from any directory.
+  const std::string path = f.get("config", msg(PREC_SOURCE_DIR, "/config/priors.yaml"));
   YAML::Node root = loadMergedConfig(path);
   YAML::Node n = root[env];
   if (!n || !n.IsMap()) throw Error(msg(path, ": no section for env '", env, "'"));
