@@ -7,8 +7,8 @@
 # walker2d, 0.05 for halfcheetah and ant); substeps/euler set the coarser planning model.
 # prior (optional, per tier): a linear policy (data/priors/, made by `prec prior train`, see
 # config/priors.yaml) that every rollout runs in closed loop; the knots are then a residual on
-# top of it, multiplied by residual_decay each env step (default 1) and charged
-# residual_weight |r|^2 per step (default 0). Without a prior the knots are the controls.
+# top of it, multiplied by residual_decay each env step (default 1). Without a prior the knots
+# are the controls.
 hopper:
   weights: {vel: 1.0, lateral: 0.0, height: 5.0, upright: 10.0, ctrl: 0.01, smooth: 0.02, fall_penalty: 100.0, max_tilt: 0.0}
   target_height: 1.1

@@ -92,11 +92,6 @@ void MppiPlanner::rollout(int sample, int worker, const mjData* start, const Pla
     const double x_before = d->qpos[0];
     for (int k = 0; k < substeps; ++k) mj_step(m, d);
     cost += task.stepCost(m, d, x_before, env_dt_, u.data(), prev.data());
-    if (settings_.residual_weight > 0)
-      for (int j = 0; j < nu_; ++j) {
-        const double r = u[j] - base[j];
-        cost += settings_.residual_weight * r * r;
-      }
     if (!task.healthy(m, d)) {
       cost += task.weights().fall_penalty * (settings_.horizon - t);
       break;

@@ -30,9 +30,6 @@ struct PlannerSettings {
   double temperature = 0.1;  // MPPI lambda relative to the cost spread
   int substeps = 0;          // mj_steps per env step when planning; 0: the env's frame skip
   bool euler = false;        // plan with the (cheaper) Euler integrator
-  // Around a prior: cost per rollout step of |residual|^2, which anchors the plan to the prior
-  // (short rollouts cannot see a gait broken by a residual that pays off within the horizon).
-  double residual_weight = 0;
   // Around a prior: the warm-started residual is multiplied by this each env step. Without it
   // the kept best-of-N residual is a random walk that drifts away from the prior's gait.
   double residual_decay = 1;
@@ -52,6 +49,8 @@ class MppiPlanner {
   // One MPPI step from the state in d (the env's data); returns the control to apply now.
   Eigen::VectorXd act(const mjData* d, const PlannerTask& task);
   double lastBestCost() const { return best_cost_; }
+  // The warm-started plan for the next call (knots x nu; a residual when there is a prior).
+  const std::vector<double>& nominal() const { return nominal_; }
 
  private:
   void rollout(int sample, int worker, const mjData* start, const PlannerTask& task);

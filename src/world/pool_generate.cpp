@@ -72,7 +72,6 @@ MpcBehaviourSettings readTier(const Reader& env, const std::string& tier) {
   s.planner.temperature = p.num("temperature");
   s.planner.substeps = static_cast<int>(p.num("substeps"));
   s.planner.euler = p.num("euler") != 0;
-  s.planner.residual_weight = p.numOr("residual_weight", 0.0);
   s.planner.residual_decay = p.numOr("residual_decay", 1.0);
   s.speed = t.range("speed");
   s.lean = t.range("lean");
@@ -94,14 +93,14 @@ std::string settingsJson(const MpcBehaviourSettings& s) {
   return msg("{\"planner\":{\"horizon\":", p.horizon, ",\"knots\":", p.knots,
              ",\"samples\":", p.samples, ",\"noise\":", p.noise, ",\"temperature\":", p.temperature,
              ",\"substeps\":", p.substeps, ",\"euler\":", p.euler ? "true" : "false",
-             "},\"weights\":{\"vel\":", w.vel, ",\"lateral\":", w.lateral, ",\"height\":", w.height,
-             ",\"upright\":", w.upright, ",\"ctrl\":", w.ctrl, ",\"smooth\":", w.smooth,
-             ",\"fall_penalty\":", w.fall_penalty, ",\"max_tilt\":", w.max_tilt,
-             ",\"progress\":", w.progress, ",\"max_height\":", w.max_height,
-             "},\"target_height\":", s.target_height, ",\"speed\":", range(s.speed),
-             ",\"lean\":", range(s.lean), ",\"ctrl_scale\":", range(s.ctrl_scale),
-             ",\"smooth_scale\":", range(s.smooth_scale), ",\"action_noise\":", s.action_noise,
-             ",\"prior\":\"", s.prior, "\"}");
+             ",\"residual_decay\":", p.residual_decay, "},\"weights\":{\"vel\":", w.vel,
+             ",\"lateral\":", w.lateral, ",\"height\":", w.height, ",\"upright\":", w.upright,
+             ",\"ctrl\":", w.ctrl, ",\"smooth\":", w.smooth, ",\"fall_penalty\":", w.fall_penalty,
+             ",\"max_tilt\":", w.max_tilt, ",\"progress\":", w.progress,
+             ",\"max_height\":", w.max_height, "},\"target_height\":", s.target_height,
+             ",\"speed\":", range(s.speed), ",\"lean\":", range(s.lean),
+             ",\"ctrl_scale\":", range(s.ctrl_scale), ",\"smooth_scale\":", range(s.smooth_scale),
+             ",\"action_noise\":", s.action_noise, ",\"prior\":\"", s.prior, "\"}");
 }
 
 }  // namespace

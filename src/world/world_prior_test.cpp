@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -162,6 +163,39 @@ TEST(PlannerWithPrior, NominalOnlyAppliesThePriorAction) {
   Eigen::VectorXd a = planner.act(env->data(), task);
   Eigen::VectorXd expected = p.act(env->observation()).cwiseMax(-1.0).cwiseMin(1.0);
   EXPECT_TRUE(a.isApprox(expected, 1e-12)) << a.transpose() << " vs " << expected.transpose();
+}
+
+TEST(PlannerWithPrior, ResidualDecayShrinksTheWarmStart) {
+  // Same seed and state, so both planners keep the same best candidate; the kept residual is
+  // then carried over whole (decay 1), halved (0.5) or dropped (0).
+  auto env = makeEnv("hopper");
+  env->reset(2);
+  LinearPolicy p = samplePolicy();
+  PlannerTask task("hopper", TaskWeights{}, TaskStyle{2.0, 1.1, 0.0, 1.0, 1.0});
+  std::vector<std::vector<double>> nominals;
+  for (double decay : {1.0, 0.5, 0.0}) {
+    PlannerSettings s;
+    s.horizon = 10;
+    s.knots = 3;
+    s.samples = 8;
+    s.noise = 0.3;
+    s.temperature = 0.0;
+    s.substeps = 2;
+    s.euler = true;
+    s.threads = 1;
+    s.residual_decay = decay;
+    MppiPlanner planner(env->model(), env->dt(), s, &p);
+    planner.reset(5);
+    planner.act(env->data(), task);
+    nominals.push_back(planner.nominal());
+  }
+  double kept = 0;
+  for (std::size_t q = 0; q < nominals[0].size(); ++q) {
+    EXPECT_DOUBLE_EQ(nominals[1][q], 0.5 * nominals[0][q]);
+    EXPECT_EQ(nominals[2][q], 0.0);
+    kept += std::abs(nominals[0][q]);
+  }
+  EXPECT_GT(kept, 0.0) << "a noisy candidate should have won, or the test shows nothing";
 }
 
 TEST(PlannerWithPrior, RejectsAPriorOfAnotherShape) {
