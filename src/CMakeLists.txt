@@ -10,13 +10,15 @@ find_package(yaml-cpp REQUIRED)
 find_library(MUJOCO_LIB mujoco REQUIRED)
 find_library(SQLITE3_LIB sqlite3 REQUIRED)
 find_library(OPENBLAS_LIB openblas REQUIRED)
+find_library(SODIUM_LIB sodium REQUIRED)
+find_package(nlohmann_json REQUIRED)
 find_package(benchmark QUIET)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/prec_flags.cmake)
 
 catkin_package(
   INCLUDE_DIRS . ${EIGEN3_INCLUDE_DIR}
-  LIBRARIES prec_core_util prec_core_nn prec_core_data prec_core_world prec_core_users prec_core_learning prec_core_eval prec_core_deploy
+  LIBRARIES prec_core_util prec_core_nn prec_core_data prec_core_world prec_core_users prec_core_learning prec_core_eval prec_core_policy prec_core_deploy prec_core_pipeline
   CFG_EXTRAS prec_flags.cmake)
 
 # One library per module, so a module builds and tests on its own (building nn_test
@@ -31,8 +33,10 @@ set(PREC_DEPS_world    util data)
 set(PREC_DEPS_users    util data)
 set(PREC_DEPS_learning util nn data users)
 set(PREC_DEPS_eval     util data users learning world)
-set(PREC_DEPS_deploy   util nn learning)
-set(PREC_MODULES util nn data world users learning eval deploy)
+set(PREC_DEPS_policy   util nn data learning)
+set(PREC_DEPS_deploy   util nn data world learning policy)
+set(PREC_DEPS_pipeline util nn data world learning policy deploy)
+set(PREC_MODULES util nn data world users learning eval policy deploy pipeline)
 
 set(PREC_MODULE_LIBS)
 foreach(mod ${PREC_MODULES})
@@ -69,6 +73,7 @@ endfunction()
 prec_module_link(nn ${OPENBLAS_LIB})
 prec_module_link(data ${HDF5_C_LIBRARIES} ${SQLITE3_LIB})
 prec_module_link(world ${MUJOCO_LIB})
+prec_module_link(deploy ${SODIUM_LIB} nlohmann_json::nlohmann_json)
 # OpenBLAS sits under util because EIGEN_USE_BLAS is set for every target (prec_flags.cmake).
 prec_module_link(util yaml-cpp ${OPENBLAS_LIB})
 target_compile_definitions(prec_core_util PUBLIC PREC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/..")
