@@ -29,7 +29,7 @@ catkin_package(
 set(PREC_DEPS_util     "")
 set(PREC_DEPS_nn       util)
 set(PREC_DEPS_data     util)
-set(PREC_DEPS_world    util data)
+set(PREC_DEPS_world    util nn data)
 set(PREC_DEPS_users    util data)
 set(PREC_DEPS_learning util nn data users)
 set(PREC_DEPS_eval     util data users learning world)
