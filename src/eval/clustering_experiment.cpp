@@ -10,6 +10,7 @@
 #include "data/pool.h"
 #include "eval/clustering_metrics.h"
 #include "learning/baselines/clustering_method.h"
+#include "learning/labelled_inputs.h"
 #include "learning/spr_features.h"
 #include "users/scripted_users.h"
 #include "util/error.h"
@@ -38,12 +39,12 @@ std::string replaceEnv(std::string pattern, const std::string& env) {
 }
 
 // The frozen encoder of one env: trained once on the pool and cached under <out>/cache/.
-learning::Encoder envEncoder(const data::Pool& pool, const ClusteringExperimentSpec& spec,
+learning::Encoder envEncoder(const data::Pool& pool, const ClusteringExperimentConfig& spec,
                              const std::string& env) {
   const fs::path path = fs::path(spec.out_dir) / "cache" / (env + "_spr_encoder.bin");
   if (fs::exists(path)) return learning::Encoder::load(path.string());
   fs::create_directories(path.parent_path());
-  const learning::SprConfig cfg = learning::loadSprConfig(spec.config_path);
+  const learning::SprConfig cfg = learning::sprConfigFrom(spec.config.section("spr"));
   ProgressBar bar("spr " + env, static_cast<std::uint64_t>(cfg.epochs), spec.progress);
   learning::SprResult r =
       learning::trainSpr(learning::poolTransitions(pool), cfg, [&](int, double loss) {
@@ -58,31 +59,13 @@ learning::Encoder envEncoder(const data::Pool& pool, const ClusteringExperimentS
 // Labels -> LabelledSegments over the distinct labelled segments, and their phi.
 learning::LabelledSegments buildInputs(const users::SampledLabels& s, const data::Pool& pool,
                                        learning::Encoder& encoder,
-                                       const users::DescriptorParams& desc, Eigen::MatrixXd* phi) {
-  std::map<std::int64_t, int> index;
-  std::vector<std::int64_t> starts;
-  learning::LabelledSegments d;
-  d.num_users = static_cast<int>(s.labels.user_ids.size());
-  d.segment_length = pool.segment_length;
-  for (std::size_t m = 0; m < s.labels.size(); ++m) {
-    const std::int64_t row = s.labels.segment[m];
-    auto it = index.find(row);
-    if (it == index.end()) {
-      it = index.emplace(row, static_cast<int>(starts.size())).first;
-      starts.push_back(pool.segment_starts.at(row));
-    }
-    d.user.push_back(s.labels.user[m]);
-    d.segment.push_back(it->second);
-    d.value.push_back(s.labels.value[m]);
-    d.weight.push_back(s.labels.weight[m]);
-  }
-  const learning::SprTransitions tr = learning::poolTransitions(pool);
-  d.features =
-      learning::buildFeatureCache(encoder, tr.states, tr.actions, starts, pool.segment_length)
-          .features;
-  phi->resize(static_cast<Eigen::Index>(starts.size()), 3);
-  for (const auto& [row, j] : index)
-    phi->row(j) = users::describe(desc, users::segmentView(pool, row)).transpose();
+                                       const users::DescriptorConfig& desc, Eigen::MatrixXd* phi) {
+  std::vector<std::int64_t> rows;
+  learning::LabelledSegments d = learning::labelledSegmentsFrom(s.labels, pool, encoder, &rows);
+  phi->resize(static_cast<Eigen::Index>(rows.size()), 3);
+  for (std::size_t j = 0; j < rows.size(); ++j)
+    phi->row(static_cast<Eigen::Index>(j)) =
+        users::describe(desc, users::segmentView(pool, rows[j])).transpose();
   return d;
 }
 
@@ -122,11 +105,10 @@ RunScore readRunJson(const fs::path& path) {
 
 }  // namespace
 
-std::vector<RunScore> runClusteringExperiment(const ClusteringExperimentSpec& spec) {
+std::vector<RunScore> runClusteringExperiment(const ClusteringExperimentConfig& spec) {
   std::vector<RunScore> out;
-  const int users = learning::configOr(spec.config, "data", "users", 30);
-  const int labels = learning::configOr(spec.config, "data", "labels_per_user", 50);
-  const double eta = learning::configOr(spec.config, "data", "eta", 0.5);
+  const users::DataConfig data = users::dataConfigFrom(spec.config.section("data"));
+  const learning::ClusteringConfig methods = learning::clusteringConfigFrom(spec.config);
   const std::uint64_t total = spec.envs.size() * spec.dists.size() * spec.seeds.size() *
                               spec.ks.size() * spec.methods.size();
   ProgressBar bar("clustering runs", total, spec.progress);
@@ -134,7 +116,8 @@ std::vector<RunScore> runClusteringExperiment(const ClusteringExperimentSpec& sp
     const std::string pool_path = replaceEnv(spec.pool_pattern, env);
     std::unique_ptr<data::Pool> pool;
     std::unique_ptr<learning::Encoder> encoder;
-    const users::UsersConfig ucfg = users::loadUsersConfig(env, spec.noise_level);
+    const users::UsersConfig ucfg =
+        users::usersConfigFor(env, spec.noise_level, spec.descriptors, spec.users, spec.config);
     for (const std::string& dist : spec.dists)
       for (std::uint64_t seed : spec.seeds) {
         const fs::path dir =
@@ -154,12 +137,7 @@ std::vector<RunScore> runClusteringExperiment(const ClusteringExperimentSpec& sp
               if (!pool) pool = std::make_unique<data::Pool>(data::loadPool(pool_path));
               if (!encoder)
                 encoder = std::make_unique<learning::Encoder>(envEncoder(*pool, spec, env));
-              users::SampleSpec ss;
-              ss.dist = dist;
-              ss.users = users;
-              ss.labels_per_user = labels;
-              ss.seed = seed;
-              ss.eta = eta;
+              users::SampleConfig ss = users::sampleConfig(data, dist, seed);
               ss.pool_path = pool_path;
               const users::SampledLabels s = users::sampleUsers(ss, *pool, ucfg);
               w = s.truth.w;
@@ -167,13 +145,13 @@ std::vector<RunScore> runClusteringExperiment(const ClusteringExperimentSpec& sp
                   buildInputs(s, *pool, *encoder, ucfg.descriptors, &phi));
             }
             const auto t0 = std::chrono::steady_clock::now();
-            auto m = learning::makeClusteringMethod(method, spec.config);
+            auto m = learning::makeClusteringMethod(method, methods);
             const std::vector<int> z = m->cluster({inputs.get(), &phi}, k, seed);
             RunScore r{env, dist, method, seed, k};
             r.seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             r.non_empty = countClusters(z);
-            r.defined = r.non_empty >= 2 && r.non_empty <= users - 1;
+            r.defined = r.non_empty >= 2 && r.non_empty <= data.users - 1;
             if (r.defined) {
               r.sh = silhouetteScore(w, z);
               r.ch = calinskiHarabasz(w, z);

@@ -5,27 +5,22 @@
 #include <sstream>
 
 #include "learning/baselines/clustering_method.h"
-#include "learning/leaky_em.h"
-#include "nn/rng.h"
+#include "learning/prec_fit.h"
 
 namespace prec::learning {
 namespace {
 
 class PrecClustering : public ClusteringMethod {
  public:
-  explicit PrecClustering(const YAML::Node& cfg)
-      : config_(cfg), heads_(rewardHeadConfigFrom(cfg)), em_(leakyEmConfigFrom(cfg)) {}
+  explicit PrecClustering(const ClusteringConfig& config) : config_(config) {}
   std::string name() const override { return "PREC"; }
 
   std::vector<int> cluster(const ClusteringInputs& in, int k, std::uint64_t seed) override {
     checkClusteringArgs(in, k, false, name());
-    std::vector<int> z0 = makeClusteringMethod(em_.init, config_)->cluster(in, k, seed);
-    RewardHeads heads(heads_, in.data->featureDim(), k, nn::deriveSeed(seed, 7));
-    LeakyEmConfig em = em_;
-    em.seed = nn::deriveSeed(seed, em_.seed);
-    LeakyEmResult result = runLeakyEm(*in.data, heads, std::move(z0), em);
-    log_ = std::move(result.elbo_log);
-    return result.z;
+    PrecFit fit = fitPrec(*in.data, k, seed, config_.reward_heads, config_.em,
+                          *makeClusteringMethod(config_.em.init, config_));
+    log_ = std::move(fit.em.elbo_log);
+    return fit.em.z;
   }
 
   std::string diagnosticsJson() const override {
@@ -43,14 +38,12 @@ class PrecClustering : public ClusteringMethod {
   }
 
  private:
-  YAML::Node config_;
-  RewardHeadConfig heads_;
-  LeakyEmConfig em_;
+  ClusteringConfig config_;
   std::vector<ElboRecord> log_;
 };
 
 const bool kRegistered = registerClusteringMethod(
-    "PREC", [](const YAML::Node& cfg) { return std::make_unique<PrecClustering>(cfg); });
+    "PREC", [](const ClusteringConfig& c) { return std::make_unique<PrecClustering>(c); });
 
 }  // namespace
 }  // namespace prec::learning

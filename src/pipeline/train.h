@@ -62,6 +62,9 @@ struct TrainResult {
 // before any work starts. Cheap: the node calls it to reject a goal.
 void checkRequest(const TrainRequest& request);
 
+// The request stored in a run directory (for `prec train --resume DIR`); resume is false.
+TrainRequest storedRequest(const std::string& run_dir);
+
 // Runs (or resumes) the pipeline. `cancel`, when set, stops the run at the next step boundary
 // with prec::Cancelled; the checkpoints written so far stay valid for a resume.
 TrainResult train(const TrainRequest& request,

@@ -12,6 +12,12 @@ class Error : public std::runtime_error {
   explicit Error(const std::string& what) : std::runtime_error(what) {}
 };
 
+// A long job stopped on request (a cancel flag); what it checkpointed stays valid.
+class Cancelled : public Error {
+ public:
+  explicit Cancelled(const std::string& what) : Error(what) {}
+};
+
 // Builds a message from streamable parts: throw Error(msg("field ", name, ": ", value)).
 template <typename... Parts>
 std::string msg(const Parts&... parts) {

@@ -1,0 +1,15 @@
+#include "pipeline/stage_configs.h"
+
+namespace prec::pipeline {
+
+StageConfigs readStageConfigs(const Config& config) {
+  StageConfigs c;
+  c.spr = learning::sprConfigFrom(config.section("spr"));
+  c.spr.validate();
+  c.clustering = learning::clusteringConfigFrom(config);
+  c.iql = policy::iqlConfigFrom(config.section("iql"));
+  c.iql.validate();
+  return c;
+}
+
+}  // namespace prec::pipeline

@@ -1,0 +1,19 @@
+#pragma once
+// The typed configs of every pipeline stage, read from one run config (config/paper.yaml or
+// a file based on it). Reading them all up front means a bad key fails before any work.
+#include "learning/baselines/clustering_method.h"
+#include "learning/spr.h"
+#include "policy/iql.h"
+#include "util/config.h"
+
+namespace prec::pipeline {
+
+struct StageConfigs {
+  learning::SprConfig spr;
+  learning::ClusteringConfig clustering;  // baselines (em.init), reward heads, leaky EM
+  policy::IqlConfig iql;
+};
+
+StageConfigs readStageConfigs(const Config& config);
+
+}  // namespace prec::pipeline

@@ -1,0 +1,412 @@
+#include "pipeline/train.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "data/label_export.h"
+#include "data/label_io.h"
+#include "data/label_store.h"
+#include "data/pool.h"
+#include "learning/labelled_inputs.h"
+#include "learning/prec_fit.h"
+#include "nn/blas.h"
+#include "pipeline/em_checkpoint.h"
+#include "pipeline/run_dir.h"
+#include "pipeline/stage_configs.h"
+#include "policy/iql.h"
+#include "policy/relabel.h"
+#include "util/config.h"
+#include "util/error.h"
+#include "world/env.h"
+
+namespace prec::pipeline {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// Share of the whole run each stage takes, for one progress figure over the run. IQL
+// dominates (K x steps gradient steps).
+constexpr double kSprShare = 0.04, kEmShare = 0.03, kRelabelShare = 0.01, kIqlShare = 0.90;
+// Transitions per encoder/heads pass when relabelling.
+constexpr nn::Index kRelabelChunk = 4096;
+
+Config effectiveConfig(const TrainRequest& r) {
+  Config c = Config::load(r.config_path);
+  if (!r.config_yaml.empty()) c.overlay(Config::parse(r.config_yaml, "config_yaml"));
+  return c;
+}
+
+data::LabelSet requestLabels(const TrainRequest& r) {
+  if (!r.labels_db.empty()) {
+    const data::LabelStore store(r.labels_db, data::LabelStore::Open::kMustExist);
+    data::LabelSet set = data::labelSetFromStore(store);
+    set.meta.env = r.env;
+    return set;
+  }
+  return data::loadLabels(r.labels_path);
+}
+
+int usersWithLabels(const data::LabelSet& labels) {
+  std::vector<char> seen(labels.user_ids.size(), 0);
+  for (std::size_t m = 0; m < labels.size(); ++m) seen[labels.user[m]] = 1;
+  return static_cast<int>(std::count(seen.begin(), seen.end(), 1));
+}
+
+void checkCancel(const std::atomic<bool>* cancel, const std::string& where) {
+  if (cancel && cancel->load()) throw Cancelled(msg("training cancelled during ", where));
+}
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Progress over the whole run, with an ETA from this process's own pace.
+class ProgressReporter {
+ public:
+  explicit ProgressReporter(std::function<void(const TrainProgress&)> sink)
+      : sink_(std::move(sink)) {}
+  void report(const std::string& stage, int cluster, double overall, double stage_progress,
+              double objective, const std::string& message) {
+    if (!sink_) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    TrainProgress p;
+    p.stage = stage;
+    p.cluster = cluster;
+    p.progress = std::clamp(overall, 0.0, 1.0);
+    p.stage_progress = std::clamp(stage_progress, 0.0, 1.0);
+    p.objective = objective;
+    p.message = message;
+    if (start_ < 0) start_ = p.progress;
+    const double elapsed = since(t0_);
+    if (p.progress > start_ + 1e-4 && elapsed > 1.0)
+      p.eta_seconds = elapsed * (1.0 - p.progress) / (p.progress - start_);
+    sink_(p);
+  }
+
+ private:
+  std::function<void(const TrainProgress&)> sink_;
+  std::mutex mutex_;
+  double start_ = -1;  // the progress when this process started (a resumed run starts late)
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+};
+
+// Wall seconds per stage, summed over every process that worked on the run.
+class StageTimer {
+ public:
+  explicit StageTimer(RunDir dir) : dir_(std::move(dir)) {
+    if (fs::exists(dir_.timings())) totals_ = json::parse(readText(dir_.timings()));
+  }
+  void add(const std::string& stage, double seconds) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    totals_[stage] = totals_.value(stage, 0.0) + seconds;
+    writeTextAtomically(dir_.timings(), totals_.dump(1));
+  }
+  std::vector<std::pair<std::string, double>> all() const {
+    std::vector<std::pair<std::string, double>> out;
+    for (auto it = totals_.begin(); it != totals_.end(); ++it)
+      out.emplace_back(it.key(), it.value().get<double>());
+    return out;
+  }
+
+ private:
+  RunDir dir_;
+  std::mutex mutex_;
+  json totals_ = json::object();
+};
+
+json requestJson(const TrainRequest& r, const std::string& run_id) {
+  return {{"run_id", run_id},           {"env", r.env},
+          {"k", r.k},                   {"config_path", r.config_path},
+          {"config_yaml", r.config_yaml}, {"pool_path", r.pool_path},
+          {"labels_path", r.labels_path}, {"labels_db", r.labels_db}};
+}
+
+// A resumed run must be the same run: same env, K, config and pool.
+void checkSameRun(const RunDir& dir, const TrainRequest& r, const std::string& run_id) {
+  const json stored = json::parse(readText(dir.request()));
+  const json now = requestJson(r, run_id);
+  for (const char* key : {"env", "k", "config_path", "config_yaml", "pool_path"})
+    if (stored.at(key) != now.at(key))
+      throw Error(msg("run_dir ", dir.root().string(), ": ", key, " ", now.at(key).dump(),
+                      " differs from the stored run's ", stored.at(key).dump(),
+                      " (resume with the same request, or use another run id)"));
+}
+
+// What every stage shares.
+struct Run {
+  const TrainRequest& request;
+  RunDir dir;
+  StageConfigs cfg;
+  data::LabelSet labels;
+  data::Pool pool;
+  ProgressReporter& progress;
+  StageTimer& timer;
+  const std::atomic<bool>* cancel;
+};
+
+// Stage 1: SPR on every pool transition; the frozen encoder is the checkpoint.
+learning::Encoder sprStage(Run& run) {
+  if (fs::exists(run.dir.encoder())) return learning::Encoder::load(run.dir.encoder().string());
+  const auto t0 = std::chrono::steady_clock::now();
+  learning::SprTrainer trainer(learning::poolTransitions(run.pool), run.cfg.spr);
+  const int epochs = run.cfg.spr.epochs;
+  json losses = json::array();
+  for (int e = 0; e < epochs; ++e) {
+    checkCancel(run.cancel, "spr");
+    const double loss = trainer.runEpoch();
+    losses.push_back(loss);
+    const double f = double(e + 1) / epochs;
+    run.progress.report("spr", -1, kSprShare * f, f, loss, msg("epoch ", e + 1, "/", epochs));
+  }
+  learning::Encoder encoder = trainer.encoder();
+  writeTextAtomically(run.dir.sprLog(), json{{"loss", losses}}.dump(1));
+  writeAtomically(run.dir.encoder(), [&](const std::string& tmp) { encoder.save(tmp); });
+  run.timer.add("spr", since(t0));
+  return encoder;
+}
+
+// Stage 2: leaky EM on the training share of the labels; heads + assignment are the checkpoint.
+EmCheckpoint emStage(Run& run, learning::Encoder& encoder, const data::LabelSet& train_labels,
+                     learning::RewardHeads& heads) {
+  const int k = run.request.k;
+  const learning::ClusteringConfig& cc = run.cfg.clustering;
+  if (hasEmCheckpoint(run.dir, k)) {
+    heads = learning::RewardHeads(cc.reward_heads, encoder.latentDim(), k, 0);
+    return loadEmCheckpoint(run.dir, heads);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  checkCancel(run.cancel, "em");
+  const learning::LabelledSegments data =
+      learning::labelledSegmentsFrom(train_labels, run.pool, encoder);
+  const int rounds = 2 + cc.em.iterations * 2;  // records: init-z, init-M, (E, M) x it, final-E
+  int done = 0;
+  auto init = learning::makeClusteringMethod(cc.em.init, cc);
+  learning::PrecFit fit = learning::fitPrec(
+      data, k, cc.em.seed, cc.reward_heads, cc.em, *init, [&](const learning::ElboRecord& rec) {
+        const double f = std::min(1.0, double(++done) / (rounds + 1));
+        run.progress.report("em", -1, kSprShare + kEmShare * f, f, rec.elbo,
+                            msg(rec.phase, " iteration ", rec.iteration, ", ", rec.non_empty,
+                                " clusters used"));
+      });
+  heads = std::move(fit.heads);
+  EmCheckpoint em{train_labels.user_ids, std::move(fit.em)};
+  saveEmCheckpoint(run.dir, heads, em);
+  run.timer.add("em", since(t0));
+  return em;
+}
+
+// Stage 3: every pool transition relabelled by every cluster's reward (cached per cluster).
+std::vector<std::vector<float>> relabelStage(Run& run, learning::Encoder& encoder,
+                                             learning::RewardHeads& heads) {
+  const int k = run.request.k;
+  bool cached = true;
+  for (int c = 0; c < k; ++c) cached = cached && fs::exists(run.dir.rewards(c));
+  std::vector<std::vector<float>> out(k);
+  if (cached) {
+    for (int c = 0; c < k; ++c)
+      out[c] = policy::loadRelabelledRewards(run.dir.rewards(c).string(), run.pool.size())
+                   .per_cluster.at(0);
+    return out;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  checkCancel(run.cancel, "relabel");
+  const learning::SprTransitions tr = learning::poolTransitions(run.pool);
+  policy::RelabelledRewards all = policy::relabelRewards(encoder, heads, tr.states, tr.actions,
+                                                         kRelabelChunk, run.dir.emResult().string());
+  for (int c = 0; c < k; ++c) {
+    policy::RelabelledRewards one{all.source, {all.per_cluster[c]}};
+    writeAtomically(run.dir.rewards(c),
+                    [&](const std::string& tmp) { policy::saveRelabelledRewards(one, tmp); });
+    out[c] = std::move(all.per_cluster[c]);
+  }
+  run.progress.report("relabel", -1, kSprShare + kEmShare + kRelabelShare, 1, 0,
+                      msg(k, " clusters x ", run.pool.size(), " transitions"));
+  run.timer.add("relabel", since(t0));
+  return out;
+}
+
+// Stage 4: one IQL policy per cluster, checkpointed every iql.checkpoint_every steps. The
+// clusters are spread over `workers` threads, each with one BLAS thread, so K policies keep
+// both cores busy without two thread pools fighting. Each cluster's run is deterministic
+// whatever the scheduling: its own seed, its own networks.
+void iqlStage(Run& run, const std::vector<std::vector<float>>& rewards,
+              const std::vector<int>& clusters, int workers) {
+  const long steps = run.cfg.iql.steps;
+  const long every = run.cfg.iql.checkpoint_every > 0 ? run.cfg.iql.checkpoint_every : steps;
+  const double base = kSprShare + kEmShare + kRelabelShare;
+  std::vector<long> done(rewards.size(), 0);
+  std::mutex done_mutex;
+  auto overall = [&] {
+    long sum = 0;
+    for (int c : clusters) sum += done[c];
+    return base + kIqlShare * double(sum) / double(steps * std::max<std::size_t>(1, clusters.size()));
+  };
+  auto train_cluster = [&](int c) {
+    if (fs::exists(run.dir.policy(c))) {
+      std::lock_guard<std::mutex> lock(done_mutex);
+      done[c] = steps;
+      return;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    policy::IqlConfig cfg = run.cfg.iql;
+    cfg.seed = nn::deriveSeed(run.cfg.iql.seed, static_cast<std::uint64_t>(c));
+    policy::IqlTrainer trainer(policy::iqlDatasetFrom(run.pool, rewards[c]), cfg);
+    if (fs::exists(run.dir.iqlCheckpoint(c))) trainer.loadCheckpoint(run.dir.iqlCheckpoint(c).string());
+    while (trainer.stepsDone() < steps) {
+      checkCancel(run.cancel, msg("iql of cluster ", c));
+      const long chunk = std::min(every - trainer.stepsDone() % every, steps - trainer.stepsDone());
+      long last_report = trainer.stepsDone();
+      trainer.runSteps(chunk, [&](long step, const policy::IqlLosses& l) {
+        if (step - last_report < 100 && step < steps) return;
+        last_report = step;
+        double f;
+        {
+          std::lock_guard<std::mutex> lock(done_mutex);
+          done[c] = step;
+          f = overall();
+        }
+        run.progress.report("iql", c, f, double(step) / steps, l.value + l.q + l.actor,
+                            msg("cluster ", c, " step ", step, "/", steps, "  V ", l.value, "  Q ",
+                                l.q, "  actor ", l.actor));
+        if (run.cancel && run.cancel->load()) return;
+      });
+      writeAtomically(run.dir.iqlCheckpoint(c),
+                      [&](const std::string& tmp) { trainer.saveCheckpoint(tmp); });
+    }
+    writeAtomically(run.dir.policy(c), [&](const std::string& tmp) { trainer.policy().save(tmp); });
+    run.timer.add(msg("iql_cluster_", c), since(t0));
+  };
+  std::vector<int> queue(clusters.rbegin(), clusters.rend());
+  std::mutex queue_mutex;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (;;) {
+      int c;
+      {
+        std::lock_guard<std::mutex> lock(queue_mutex);
+        if (queue.empty() || failure) return;
+        c = queue.back();
+        queue.pop_back();
+      }
+      try {
+        train_cluster(c);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(queue_mutex);
+        if (!failure) failure = std::current_exception();
+        return;
+      }
+    }
+  };
+  const int threads = std::max(1, std::min<int>(workers, static_cast<int>(clusters.size())));
+  const int previous = nn::setBlasThreads(threads > 1 ? 1 : nn::blasThreads());
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  nn::setBlasThreads(previous);
+  if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace
+
+TrainRequest storedRequest(const std::string& run_dir) {
+  const RunDir dir(run_dir);
+  if (!fs::exists(dir.request()))
+    throw Error(msg("resume: ", run_dir, " holds no run (no ", dir.request().string(), ")"));
+  const json j = json::parse(readText(dir.request()));
+  TrainRequest r;
+  r.run_dir = run_dir;
+  r.run_id = j.at("run_id").get<std::string>();
+  r.env = j.at("env").get<std::string>();
+  r.k = j.at("k").get<int>();
+  r.config_path = j.at("config_path").get<std::string>();
+  r.config_yaml = j.at("config_yaml").get<std::string>();
+  r.pool_path = j.at("pool_path").get<std::string>();
+  r.labels_path = j.at("labels_path").get<std::string>();
+  r.labels_db = j.at("labels_db").get<std::string>();
+  return r;
+}
+
+void checkRequest(const TrainRequest& r) {
+  if (r.k < 1) throw Error(msg("k: ", r.k, " is not >= 1"));
+  world::makeEnv(r.env);  // throws naming the env and the known ones
+  if (r.run_dir.empty()) throw Error("run_dir: empty");
+  if (r.pool_path.empty() || !fs::exists(r.pool_path))
+    throw Error(msg("pool_path: '", r.pool_path, "' does not exist"));
+  if (r.labels_path.empty() == r.labels_db.empty())
+    throw Error(msg("labels: give exactly one of labels_path ('", r.labels_path,
+                    "') and labels_db ('", r.labels_db, "')"));
+  if (!r.labels_db.empty() && !fs::exists(r.labels_db))
+    throw Error(msg("labels_db: '", r.labels_db, "' does not exist"));
+  if (!r.labels_path.empty() && !fs::exists(r.labels_path))
+    throw Error(msg("labels_path: '", r.labels_path, "' does not exist"));
+  if (r.config_path.empty() || !fs::exists(r.config_path))
+    throw Error(msg("config_path: '", r.config_path, "' does not exist"));
+  readStageConfigs(effectiveConfig(r));  // throws naming the file and the key
+  const RunDir dir(r.run_dir);
+  // A resumed run trains on its snapshot of the labels, whatever the store holds now.
+  const data::LabelSet labels =
+      fs::exists(dir.labels()) ? data::loadLabels(dir.labels().string()) : requestLabels(r);
+  const int users = usersWithLabels(labels);
+  if (r.k > users)
+    throw Error(msg("k: ", r.k, " is larger than the ", users, " users with labels"));
+  if (!labels.meta.env.empty() && labels.meta.env != r.env)
+    throw Error(msg("env: '", r.env, "' but the labels are for '", labels.meta.env, "'"));
+}
+
+TrainResult train(const TrainRequest& r,
+                  const std::function<void(const TrainProgress&)>& on_progress,
+                  const std::atomic<bool>* cancel) {
+  checkRequest(r);
+  nn::warmBlas();
+  const RunDir dir(r.run_dir);
+  const std::string run_id =
+      r.run_id.empty() ? fs::path(r.run_dir).filename().string() : r.run_id;
+  if (fs::exists(dir.request())) {
+    if (!r.resume)
+      throw Error(msg("run_dir: ", r.run_dir, " already holds a run (resume it, or use another)"));
+    checkSameRun(dir, r, run_id);
+  } else {
+    fs::create_directories(dir.root());
+    writeTextAtomically(dir.request(), requestJson(r, run_id).dump(1));
+  }
+  const Config config = effectiveConfig(r);
+  if (!fs::exists(dir.config())) writeTextAtomically(dir.config(), config.dump() + "\n");
+  if (!fs::exists(dir.labels()))
+    writeAtomically(dir.labels(),
+                    [&](const std::string& tmp) { data::saveLabels(tmp, requestLabels(r)); });
+  ProgressReporter progress(on_progress);
+  StageTimer timer(dir);
+  Run run{r,  dir, readStageConfigs(config), data::loadLabels(dir.labels().string()),
+          data::loadPool(r.pool_path), progress, timer, cancel};
+  if (run.pool.env != r.env)
+    throw Error(msg("pool_path: ", r.pool_path, " holds env '", run.pool.env, "', not '", r.env,
+                    "'"));
+
+  learning::Encoder encoder = sprStage(run);
+  learning::RewardHeads heads;
+  const EmCheckpoint em = emStage(run, encoder, run.labels, heads);
+  const std::vector<std::vector<float>> rewards = relabelStage(run, encoder, heads);
+  std::vector<int> clusters(r.k);
+  for (int c = 0; c < r.k; ++c) clusters[c] = c;
+  iqlStage(run, rewards, clusters, 2);
+
+  TrainResult result;
+  result.run_id = run_id;
+  result.user_ids = em.user_ids;
+  result.assignment = em.result.z;
+  for (Eigen::Index i = 0; i < em.result.gamma.rows(); ++i)  // row-major N x K
+    for (Eigen::Index c = 0; c < em.result.gamma.cols(); ++c)
+      result.responsibilities.push_back(em.result.gamma(i, c));
+  result.stage_seconds = timer.all();
+  return result;
+}
+
+}  // namespace prec::pipeline
