@@ -42,6 +42,13 @@ iql:
   weight_clip: 100.0
   polyak: 0.005
   hidden: [256, 256, 256] # actor, twin Q and V
+  seed: 0                 # ours: network init and minibatch streams
+  checkpoint_every: 5000  # ours: steps between training checkpoints (0 = none)
+  actor_lr_schedule: cosine  # cosine (to 0 over steps, as the IQL reference) | constant
+  normalize_states: true  # ours: z-score states with the pool mean/std (docs/iql.md)
+  reward_scaling: return_range  # 1000 / (max - min episode return), the IQL reference's locomotion rule | standardize | none
+  log_std_min: -5.0       # clamp of the actor's log std (docs/iql.md)
+  log_std_max: 2.0
 data:
   segment_length: 50
   mix: [1, 2, 2]          # random : medium : expert episodes in the pool

@@ -57,6 +57,26 @@ void AdamWT<S>::step(EnsembleT<S>& ensemble) {
   }
 }
 
+template <typename S>
+void AdamWT<S>::writeState(ByteWriter& out) const {
+  out.pod<std::int64_t>(t_);
+  out.pod<std::uint64_t>(static_cast<std::uint64_t>(m_.size()));
+  out.raw(m_.data(), sizeof(S) * m_.size());
+  out.raw(v_.data(), sizeof(S) * v_.size());
+}
+
+template <typename S>
+void AdamWT<S>::readState(ByteReader& in) {
+  const auto t = in.pod<std::int64_t>("adamw step count");
+  const auto n = in.pod<std::uint64_t>("adamw state size");
+  if (t < 0 || n != static_cast<std::uint64_t>(m_.size()))
+    throw Error(msg(in.source(), ": adamw state of ", n, " parameters at step ", t,
+                    ", the optimiser holds ", m_.size()));
+  in.raw(m_.data(), sizeof(S) * m_.size(), "adamw first moments");
+  in.raw(v_.data(), sizeof(S) * v_.size(), "adamw second moments");
+  t_ = t;
+}
+
 template class AdamWT<float>;
 template class AdamWT<double>;
 

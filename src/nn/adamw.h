@@ -31,6 +31,11 @@ class AdamWT {
   AdamWConfig& config() { return config_; }
   long steps() const { return t_; }
 
+  // The moments and step count (not the config), for training checkpoints that resume
+  // bit for bit. readState throws naming the source when the sizes differ.
+  void writeState(ByteWriter& out) const;
+  void readState(ByteReader& in);
+
  private:
   void update(VecRefT<S> theta, const ConstVecRefT<S>& grad, Index offset);
   AdamWConfig config_;
