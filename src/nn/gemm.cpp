@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "nn/blas.h"
 #include "util/error.h"
 
 namespace prec::nn {
@@ -54,6 +55,7 @@ void gemmCall(bool transA, bool transB, int m, int n, int k, double alpha, const
 template <typename S>
 void gemm(const ConstRefT<S>& A, bool transA, const ConstRefT<S>& B, bool transB, RefT<S> C,
           S alpha, S beta) {
+  warmBlas();
   Index k;
   checkShapes<S>(A, transA, B, transB, C, k);
   if (C.size() == 0) return;

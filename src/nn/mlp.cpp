@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <random>
 
+#include "nn/blas.h"
 #include "nn/gemm.h"
 #include "nn/init.h"
 #include "nn/layers.h"
@@ -40,6 +41,7 @@ void MlpT<S>::layout() {
 
 template <typename S>
 MlpT<S>::MlpT(const MlpConfig& config, std::uint64_t seed) : config_(config) {
+  warmBlas();  // Eigen products on the net's matrices go to sgemm too, not only nn::gemm
   layout();
   std::mt19937_64 rng(seed);
   for (int l = 0; l < numLayers(); ++l)

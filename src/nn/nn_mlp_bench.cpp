@@ -8,6 +8,9 @@
 // work the counters do not credit. Counter pct_peak = GFLOPS / peak GFLOPS (same threads).
 // The machine is shared, so each figure also comes per process-CPU-second (GFLOPS_cpu,
 // pct_peak_cpu against the peak measured the same way): that ratio does not move with load.
+// The peak is measured warm (setBlasThreads runs nn::warmBlas first; a cold OpenBLAS on AVX2
+// runs single-thread sgemm 2-3.5x slow) and is the best 256^3 figure of the run. A step
+// above 100% of it means the peak is wrong: that run fails and the program exits 1.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -15,6 +18,8 @@
 #include <cstdio>
 #include <ctime>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "nn/adamw.h"
 #include "nn/blas.h"
@@ -29,7 +34,8 @@ using Clock = std::chrono::steady_clock;
 struct Peak {
   double wall = 0, cpu = 0;  // GFLOPS per wall second and per process-CPU second
 };
-std::map<int, Peak> gPeak;  // BLAS threads -> measured 256^3 sgemm
+std::map<int, Peak> gPeak;            // BLAS threads -> best measured 256^3 sgemm
+std::vector<std::string> gAbovePeak;  // runs that beat the peak (a measurement error)
 
 double cpuSeconds() {
   timespec t;
@@ -66,15 +72,33 @@ double trainFlops(const Mlp& net, Index batch, bool inputGrad) {
   return double(batch) * (6.0 * macs - (inputGrad ? 0.0 : 2.0 * first));
 }
 
-void report(benchmark::State& state, double flopsPerIter, const Timer& start, int threads) {
+void report(benchmark::State& state, const char* bench, double flopsPerIter, const Timer& start,
+            int threads) {
   const double flops = flopsPerIter * double(state.iterations());
   const double wall = std::chrono::duration<double>(Clock::now() - start.wall).count();
   const double cpu = cpuSeconds() - start.cpu;
+  const double pct = 100.0 * flops / wall / 1e9 / gPeak[threads].wall;
+  const double pct_cpu = 100.0 * flops / cpu / 1e9 / gPeak[threads].cpu;
   state.counters["GFLOPS"] = flops / wall / 1e9;
-  state.counters["pct_peak"] = 100.0 * flops / wall / 1e9 / gPeak[threads].wall;
+  state.counters["pct_peak"] = pct;
   state.counters["GFLOPS_cpu"] = flops / cpu / 1e9;
-  state.counters["pct_peak_cpu"] = 100.0 * flops / cpu / 1e9 / gPeak[threads].cpu;
+  state.counters["pct_peak_cpu"] = pct_cpu;
   state.counters["threads"] = threads;
+  if (pct > 100.0 || pct_cpu > 100.0) {
+    const std::string what = std::string(bench) + " (" + std::to_string(threads) +
+                             " threads): " + std::to_string(pct) + "% of peak (" +
+                             std::to_string(pct_cpu) + "% per CPU-s) is above 100%";
+    gAbovePeak.push_back(what);
+    state.SkipWithError(what.c_str());
+  }
+}
+
+// The peak run itself raises the peak when it beats the figure measured before the runs.
+void raisePeak(int threads, const Timer& start, double flops) {
+  const double wall = std::chrono::duration<double>(Clock::now() - start.wall).count();
+  Peak& p = gPeak[threads];
+  p.wall = std::max(p.wall, flops / wall / 1e9);
+  p.cpu = std::max(p.cpu, flops / (cpuSeconds() - start.cpu) / 1e9);
 }
 
 void BM_SgemmPeak256(benchmark::State& state) {
@@ -86,7 +110,9 @@ void BM_SgemmPeak256(benchmark::State& state) {
     C.noalias() = A * B;
     benchmark::DoNotOptimize(C.data());
   }
-  report(state, 2.0 * 256 * 256 * 256, start, threads);
+  const double flops = 2.0 * 256 * 256 * 256;
+  raisePeak(threads, start, flops * double(state.iterations()));
+  report(state, "BM_SgemmPeak256", flops, start, threads);
 }
 
 // One SPR step: encoder + predictor forward (dropout on), MSE, backward; with AdamW if arg 1.
@@ -114,7 +140,8 @@ void BM_SprStep(benchmark::State& state) {
   step();  // warm-up: first touch of the workspaces is not timed
   const Timer start;
   for (auto _ : state) step();
-  report(state, trainFlops(enc, B, false) + trainFlops(pred, B, true), start, threads);
+  report(state, "BM_SprStep", trainFlops(enc, B, false) + trainFlops(pred, B, true), start,
+         threads);
 }
 
 // One reward-head step: ensemble of 3 over 256 segments x 50 steps, segment mean, BCE.
@@ -138,8 +165,8 @@ void BM_HeadStep(benchmark::State& state) {
   step();
   const Timer start;
   for (auto _ : state) step();
-  report(state, 3 * trainFlops(ens.member(0), n, true) - 3 * 2.0 * 128 * 128 * double(n), start,
-         threads);
+  report(state, "BM_HeadStep",
+         3 * trainFlops(ens.member(0), n, true) - 3 * 2.0 * 128 * 128 * double(n), start, threads);
 }
 
 // The same step as the M-step runs it (learning/reward_heads): each member reads the shared
@@ -165,7 +192,7 @@ void BM_HeadStepNoCopy(benchmark::State& state) {
   step();
   const Timer start;
   for (auto _ : state) step();
-  report(state, 3 * trainFlops(ens.member(0), n, false), start, threads);
+  report(state, "BM_HeadStepNoCopy", 3 * trainFlops(ens.member(0), n, false), start, threads);
 }
 
 // One IQL-sized network step (one of the Q/V nets): 14-256-256-256-1 at batch 256.
@@ -184,7 +211,7 @@ void BM_IqlNetStep(benchmark::State& state) {
   step();
   const Timer start;
   for (auto _ : state) step();
-  report(state, trainFlops(net, B, false), start, threads);
+  report(state, "BM_IqlNetStep", trainFlops(net, B, false), start, threads);
 }
 
 BENCHMARK(BM_SgemmPeak256)->Arg(1)->Arg(2)->MinTime(0.3);
@@ -211,11 +238,17 @@ int main(int argc, char** argv) {
   prec::nn::setBlasThreads(defaultThreads);
   std::printf("BLAS: %s\n", prec::nn::blasConfig());
   std::printf(
-      "GEMM peak (256^3 sgemm, before the runs): 1 thread %.1f GFLOPS (%.1f per CPU-s), "
+      "GEMM peak (256^3 sgemm, warm, before the runs): 1 thread %.1f GFLOPS (%.1f per CPU-s), "
       "2 threads %.1f GFLOPS (%.1f per CPU-s)\n",
       gPeak[1].wall, gPeak[1].cpu, gPeak[2].wall, gPeak[2].cpu);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  if (!prec::nn::gAbovePeak.empty()) {
+    std::fprintf(stderr, "FAIL: %zu run(s) above 100%% of the measured GEMM peak:\n",
+                 prec::nn::gAbovePeak.size());
+    for (const auto& what : prec::nn::gAbovePeak) std::fprintf(stderr, "  %s\n", what.c_str());
+    return 1;
+  }
   return 0;
 }
