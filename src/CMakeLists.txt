@@ -31,7 +31,7 @@ set(PREC_DEPS_nn       util)
 set(PREC_DEPS_data     util)
 set(PREC_DEPS_world    util nn data)
 set(PREC_DEPS_users    util data)
-set(PREC_DEPS_learning util nn data users)
+set(PREC_DEPS_learning util nn data)  # never users: learning must not see ground truth
 set(PREC_DEPS_eval     util data users learning world)
 set(PREC_DEPS_policy   util nn data learning)
 set(PREC_DEPS_deploy   util nn data world learning policy)

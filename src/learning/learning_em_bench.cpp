@@ -29,7 +29,7 @@
 #include <ctime>
 
 #include "learning/leaky_em.h"
-#include "learning/synthetic_labels.h"
+#include "learning/synthetic_labels_test_support.h"
 
 namespace prec::learning {
 namespace {

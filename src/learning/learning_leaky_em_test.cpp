@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "learning/leaky_em.h"
-#include "learning/synthetic_labels.h"
+#include "learning/synthetic_labels_test_support.h"
 #include "util/error.h"
 
 namespace prec::learning {

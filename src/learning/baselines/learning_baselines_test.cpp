@@ -5,7 +5,7 @@
 
 #include "learning/baselines/clustering_method.h"
 #include "learning/baselines/kmeans.h"
-#include "learning/synthetic_labels.h"
+#include "learning/synthetic_labels_test_support.h"
 #include "util/error.h"
 
 namespace prec::learning {

@@ -1,13 +1,41 @@
-#include "learning/synthetic_labels.h"
-
+#pragma once
+// Test support, header-only so that no production library carries ground truth: a synthetic
+// labelled data set with known groups, for tests and the EM benchmark (no pool, no encoder
+// needed). Segment s has a latent mean mu_s ~ N(0, I_d); its per-step features
+// are mu_s + noise_scale * N(0, I_d); its descriptors are phi_s = sigmoid(mu_s[0..2]).
+// Users fall in `groups` groups (user i in group i % groups); group g weighs phi by the
+// simplex point kGroupWeights[g % 3] and a user labels y = 1[w_g . phi_s > 0.5].
 #include <cmath>
+#include <cstdint>
 #include <random>
+#include <vector>
 
+#include <Eigen/Core>
+
+#include "learning/labelled_segments.h"
 #include "util/error.h"
 
 namespace prec::learning {
 
-SyntheticSet makeSyntheticSet(const SyntheticSpec& spec) {
+struct SyntheticSpec {
+  int users = 12;
+  int labels_per_user = 30;
+  int groups = 2;
+  int segments = 200;
+  int segment_length = 10;
+  int feature_dim = 16;
+  double noise_scale = 0.5;
+  std::uint64_t seed = 0;
+};
+
+struct SyntheticSet {
+  LabelledSegments data;
+  Eigen::MatrixXd phi;     // S x 3
+  Eigen::MatrixXd w;       // N x 3 ground-truth weights
+  std::vector<int> group;  // N true groups
+};
+
+inline SyntheticSet makeSyntheticSet(const SyntheticSpec& spec) {
   if (spec.feature_dim < 3) throw Error(msg("synthetic: feature_dim ", spec.feature_dim, " < 3"));
   const double weights[3][3] = {{0.8, 0.1, 0.1}, {0.1, 0.8, 0.1}, {0.1, 0.1, 0.8}};
   std::mt19937_64 rng(spec.seed);
@@ -45,7 +73,9 @@ SyntheticSet makeSyntheticSet(const SyntheticSpec& spec) {
   return out;
 }
 
-double randIndex(const std::vector<int>& a, const std::vector<int>& b) {
+// Fraction of user pairs on which two partitions agree (same vs different cluster): the
+// Rand index, 1 for a perfect recovery up to relabelling.
+inline double randIndex(const std::vector<int>& a, const std::vector<int>& b) {
   if (a.size() != b.size()) throw Error(msg("rand index: ", a.size(), " vs ", b.size()));
   double agree = 0, pairs = 0;
   for (std::size_t i = 0; i < a.size(); ++i)
