@@ -65,3 +65,12 @@ eval:
   segment_length: 50
   egalitarian_fraction: 0.3
   ks: [2, 3, 5]
+deploy:                   # ours: signed policy bundles (docs/deploy.md)
+  # Paths are relative to the working directory, or absolute. `prec keys generate --out DIR`
+  # writes DIR/prec_signing.key and DIR/prec_signing.pub.
+  signing_key: results/demo/keys/prec_signing.key
+  public_keys: [results/demo/keys/prec_signing.pub]
+  # drop | keep: what the deployer does with a cluster that ended EM with no users (drop: not
+  # bundled, not served; keep: bundled and validated like the others). Not em.empty_clusters,
+  # which is what EM itself does with such a cluster while fitting.
+  empty_clusters: drop

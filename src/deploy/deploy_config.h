@@ -1,0 +1,28 @@
+#pragma once
+// The deployer's settings (the `deploy:` section of config/paper.yaml).
+#include <string>
+#include <vector>
+
+#include "util/config.h"
+
+namespace prec::deploy {
+
+// What the deployer does with a cluster that ended EM with no users. (em.empty_clusters is a
+// different knob: what EM itself does with such a cluster while fitting.)
+enum class EmptyClusters {
+  kDrop,  // no policy and no head in the bundle; the cluster is not served
+  kKeep,  // its policy is bundled and validated like any other
+};
+
+struct DeployConfig {
+  // Paths relative to the working directory, or absolute.
+  std::string signing_key;               // the Ed25519 secret key that signs bundles
+  std::vector<std::string> public_keys;  // the keys a bundle's signature is checked against
+  EmptyClusters empty_clusters = EmptyClusters::kDrop;
+};
+
+// Throws prec::Error naming the key: empty_clusters other than drop | keep, no public key, an
+// empty path.
+DeployConfig deployConfigFrom(const ConfigSection& section);
+
+}  // namespace prec::deploy
