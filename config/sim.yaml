@@ -15,3 +15,12 @@ joint_state_rate: 50.0   # Hz of simulated time for joint_states; 0 = every step
 clock_rate: 1000.0       # at most this many /clock messages per wall second; 0 = every step
 frame_prefix: ""         # prepended to body frame names (several robots in one tf tree)
 world_frame: world       # parent frame of every body
+observation_queue_size: 1000   # publisher queues: a slow subscriber drops the oldest beyond this
+action_queue_size: 10          # subscriber queue of `action`
+joint_state_queue_size: 1000
+tf_queue_size: 100
+clock_queue_size: 1000
+diagnostics_period: 1.0        # s between /diagnostics updates
+rtf_warn_ratio: 0.9            # WARN when the achieved real-time factor is below this x target
+lockstep: false                # true: one step per received action (a policy server in the loop)
+lockstep_timeout: 0.5          # s without an action before a lockstep step uses the held action

@@ -18,8 +18,13 @@
   <depend>tf2_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>rosgraph_msgs</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>prec_server</test_depend>
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

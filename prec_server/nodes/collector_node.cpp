@@ -53,6 +53,9 @@ prec_msgs::LabelAck toMsg(const Ack& a) {
   prec_msgs::LabelAck m;
   m.label_id = a.label_id;
   m.status = static_cast<std::uint8_t>(a.status);
+  // A label refused because the commit failed is not invalid: the sender may send it again.
+  if (a.status == prec::data::AckStatus::kRejected && a.reason_code == prec::data::kStoreFailure)
+    m.status = prec_msgs::LabelAck::RETRY;
   m.reason = a.reason;
   return m;
 }

@@ -81,8 +81,8 @@ prec::users::SampledLabels makeLabels(const Params& p) {
 AckKind ackKind(const prec_msgs::LabelAck& a) {
   if (a.status == prec_msgs::LabelAck::STORED) return AckKind::kStored;
   if (a.status == prec_msgs::LabelAck::DUPLICATE) return AckKind::kDuplicate;
-  // A store failure is transient (disk full, I/O): send the label again.
-  return a.reason.rfind("store", 0) == 0 ? AckKind::kRetry : AckKind::kRejected;
+  if (a.status == prec_msgs::LabelAck::RETRY) return AckKind::kRetry;  // the store failed
+  return AckKind::kRejected;
 }
 
 class ScriptedUsersNode {

@@ -1,0 +1,98 @@
+#pragma once
+// The sim node's ROS shell over prec_core's SimRunner: parameters in (config/sim.yaml), frames
+// out as messages, actions and services in. One class serves both the `sim_node` executable
+// and the `prec_sim/SimNodelet` nodelet; in a nodelet manager the observation and action
+// messages pass as shared pointers, without serialisation.
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <prec_msgs/Action.h>
+#include <prec_msgs/Observation.h>
+#include <prec_msgs/PauseSim.h>
+#include <prec_msgs/ResetSim.h>
+#include <prec_msgs/StepSim.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/JointState.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include "world/sim_runner.h"
+
+namespace prec::sim {
+
+struct SimNodeParams {
+  std::string env;
+  world::SimOptions options;
+  double tf_rate = 0, joint_state_rate = 0, clock_rate = 0;
+  std::string frame_prefix, world_frame;
+  int observation_queue_size = 0, action_queue_size = 0, joint_state_queue_size = 0;
+  int tf_queue_size = 0, clock_queue_size = 0;
+  double diagnostics_period = 0;  // s between diagnostics
+  double rtf_warn_ratio = 0;      // warn when the achieved real-time factor is below this x target
+  bool lockstep = false;          // one step per received action (a policy in the loop)
+  double lockstep_timeout = 0;    // s without an action before stepping with the held one
+};
+
+// Throws prec::Error naming the parameter and its value when one is out of range.
+SimNodeParams readSimNodeParams(const ros::NodeHandle& pnh);
+
+class SimNode {
+ public:
+  SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, const SimNodeParams& params);
+  ~SimNode();
+  SimNode(const SimNode&) = delete;
+  SimNode& operator=(const SimNode&) = delete;
+
+ private:
+  ros::Time stamp(const world::SimFrame& f) const;
+  double wallSeconds() const;
+  void publishFrame(const world::SimFrame& f, world::Env& e);
+  void publishLatest();
+  void publishClock(const ros::Time& t);
+  void publishJoints(const world::SimFrame& f, world::Env& e, const ros::Time& t);
+  void publishTf(world::Env& e, const ros::Time& t);
+  void onAction(const prec_msgs::Action::ConstPtr& msg);
+  void lockstepLoop();
+  bool onReset(prec_msgs::ResetSim::Request& req, prec_msgs::ResetSim::Response& res);
+  bool onStep(prec_msgs::StepSim::Request& req, prec_msgs::StepSim::Response& res);
+  bool onPause(prec_msgs::PauseSim::Request& req, prec_msgs::PauseSim::Response& res);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+
+  SimNodeParams params_;
+  ros::NodeHandle nh_, pnh_;
+  diagnostic_updater::Updater updater_;
+  std::unique_ptr<world::SimRunner> runner_;
+  ros::Publisher obs_pub_, joint_pub_, marker_pub_, clock_pub_, tf_pub_;
+  ros::Subscriber action_sub_;
+  ros::ServiceServer reset_srv_, step_srv_, pause_srv_;
+  ros::WallTimer diag_timer_;
+  // Message buffers, reused on every publish; they and the state below are only touched with
+  // the runner's env locked (publishFrame, publishLatest), which also orders the clock. The
+  // observation is a fresh message each step: subscribers in the same process keep the pointer.
+  sensor_msgs::JointState joint_state_;
+  tf2_msgs::TFMessage tf_msg_;
+  rosgraph_msgs::Clock clock_msg_;
+  world::RateGate tf_gate_, joint_gate_, clock_gate_;  // sim, sim and wall seconds
+  ros::Time last_tf_stamp_, last_clock_;
+  std::pair<std::uint64_t, std::uint32_t> last_joint_frame_{~0ull, 0};  // episode, step
+  const std::chrono::steady_clock::time_point wall_start_ = std::chrono::steady_clock::now();
+  bool use_sim_time_ = false;
+
+  // Lockstep: the stepping thread waits for an action after each observation.
+  std::mutex lockstep_mutex_;
+  std::condition_variable lockstep_wake_;
+  std::uint64_t actions_received_ = 0;
+  std::atomic<bool> lockstep_stop_{false};
+  std::atomic<std::uint64_t> lockstep_timeouts_{0};
+  std::atomic<bool> lockstep_paused_{false};
+  std::thread lockstep_thread_;
+};
+
+}  // namespace prec::sim
