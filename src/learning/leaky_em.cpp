@@ -112,13 +112,30 @@ int reassignEmptyClusters(std::vector<int>& z, const Eigen::MatrixXd& log_lik,
   return moved;
 }
 
+namespace {
+// Seed streams of one run, nn::deriveSeed(config.seed, kStreamMStep + it): the M-step of
+// iteration it (0 = the initial M-step) draws its minibatches and dropout from its own stream;
+// within it, epoch e uses nn::deriveSeed(that seed, e).
+constexpr std::uint64_t kStreamMStep = 1000;
+
+std::uint64_t mStepSeed(std::uint64_t seed, int iteration) {
+  return nn::deriveSeed(seed, kStreamMStep + static_cast<std::uint64_t>(iteration));
+}
+
+// The M-step proper: `epochs` epochs of every cluster's heads on the omega-weighted labels.
 template <typename S>
-double leakyMStep(const LabelledSegments& data, RewardHeadsT<S>& heads, const std::vector<int>& z,
-                  double nu, int epochs, std::uint64_t seed) {
-  const Eigen::MatrixXd omega = leakyWeights(z, heads.numClusters(), nu);
+double trainOnWeights(const LabelledSegments& data, RewardHeadsT<S>& heads,
+                      const Eigen::MatrixXd& omega, int epochs, std::uint64_t seed) {
   double loss = 0.0;
   for (int e = 0; e < epochs; ++e) loss = heads.trainEpoch(data, omega, nn::deriveSeed(seed, e));
   return loss;
+}
+}  // namespace
+
+template <typename S>
+double leakyMStep(const LabelledSegments& data, RewardHeadsT<S>& heads, const std::vector<int>& z,
+                  double nu, int epochs, std::uint64_t seed) {
+  return trainOnWeights(data, heads, leakyWeights(z, heads.numClusters(), nu), epochs, seed);
 }
 
 template <typename S>
@@ -135,31 +152,42 @@ LeakyEmResult runLeakyEm(const LabelledSegments& data, RewardHeadsT<S>& heads, s
   for (int m = 0; m < data.numLabels(); ++m) labels_per_user[data.user[m]] += data.weight[m] > 0;
 
   LeakyEmResult out;
-  auto record = [&](int it, const char* phase, int moved, double loss) {
-    out.log_lik = heads.userLogLikelihood(data);
-    ElboRecord r{it,    phase, leakyElbo(z, out.log_lik, log_rho, config.nu), countNonEmpty(z, k),
-                 moved, loss};
+  // The ELBO F_nu(z, Theta) of the current assignment under the heads' likelihoods.
+  auto record = [&](int it, const char* phase, const Eigen::MatrixXd& log_lik, int moved,
+                    double loss) {
+    const ElboRecord r{it,    phase, leakyElbo(z, log_lik, log_rho, config.nu), countNonEmpty(z, k),
+                       moved, loss};
     out.elbo_log.push_back(r);
     if (on_record) on_record(r);
   };
-  record(0, "init-z", 0, 0.0);
-  double loss =
-      leakyMStep(data, heads, z, config.nu, config.init_epochs, nn::deriveSeed(config.seed, 1000));
-  record(0, "init-M", 0, loss);
+  // Per-user log-likelihoods log L_ik under the heads as they are now.
+  Eigen::MatrixXd log_lik = heads.userLogLikelihood(data);
+  record(0, "init-z", log_lik, 0, 0.0);
+  double loss = trainOnWeights(data, heads, leakyWeights(z, k, config.nu), config.init_epochs,
+                               mStepSeed(config.seed, 0));
+  log_lik = heads.userLogLikelihood(data);
+  record(0, "init-M", log_lik, 0, loss);
   for (int it = 1; it <= config.iterations; ++it) {
-    z = hardAssignment(out.log_lik, log_rho);  // E-step on the heads just trained
+    // E-step: every user to the cluster whose heads explain its labels best.
+    z = hardAssignment(log_lik, log_rho);
     int moved = 0;
     if (config.empty == EmptyClusters::kReassign)
-      moved = reassignEmptyClusters(z, out.log_lik, labels_per_user, k);
-    record(it, "E", moved, 0.0);
-    loss = leakyMStep(data, heads, z, config.nu, config.epochs_per_iteration,
-                      nn::deriveSeed(config.seed, 1000 + it));
-    record(it, "M", 0, loss);
+      moved = reassignEmptyClusters(z, log_lik, labels_per_user, k);
+    record(it, "E", log_lik, moved, 0.0);
+    // Leaky weights: 1 for the user's own cluster, nu for every other.
+    const Eigen::MatrixXd omega = leakyWeights(z, k, config.nu);
+    // M-step: every cluster's heads on its omega-weighted labels.
+    loss =
+        trainOnWeights(data, heads, omega, config.epochs_per_iteration, mStepSeed(config.seed, it));
+    // ELBO under the new heads (their likelihoods feed the next E-step).
+    log_lik = heads.userLogLikelihood(data);
+    record(it, "M", log_lik, 0, loss);
   }
-  z = hardAssignment(out.log_lik, log_rho);
-  record(config.iterations, "final-E", 0, 0.0);
+  z = hardAssignment(log_lik, log_rho);
+  record(config.iterations, "final-E", log_lik, 0, 0.0);
   out.z = z;
-  out.gamma = responsibilities(out.log_lik, log_rho);
+  out.log_lik = log_lik;
+  out.gamma = responsibilities(log_lik, log_rho);
   return out;
 }
 
