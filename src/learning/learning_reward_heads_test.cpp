@@ -1,0 +1,147 @@
+// The omega-weighted M-step of the reward heads: a user weighted 0 adds nothing, a user weighted
+// nu adds nu times its gradient (the AdamW step itself is scale-free, so proportionality is
+// checked on the gradient of the first full-batch step), and the float path (features read in
+// place) agrees with the double path (features gathered into a copy).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "learning/reward_heads.h"
+#include "learning/synthetic_labels_test_support.h"
+#include "util/error.h"
+
+namespace prec::learning {
+namespace {
+
+// Small heads; dropout on (its masks are seeded, so runs with the same seed drop alike).
+RewardHeadConfig smallHeads(int batch) {
+  RewardHeadConfig c;
+  c.ensemble = 2;
+  c.hidden = {8, 8};
+  c.dropout = 0.1;
+  c.lr = 1e-3;
+  c.weight_decay = 0.0;
+  c.batch = batch;
+  return c;
+}
+
+// Two users in two groups (user 0 and user 1), 15 labels each.
+SyntheticSet twoUsers() {
+  SyntheticSpec spec;
+  spec.users = 2;
+  spec.labels_per_user = 15;
+  spec.groups = 2;
+  spec.segments = 30;
+  spec.segment_length = 4;
+  spec.feature_dim = 6;
+  spec.seed = 3;
+  return makeSyntheticSet(spec);
+}
+
+constexpr std::uint64_t kHeadSeed = 17, kEpochSeed = 5;
+
+// The gradient of every member of cluster k after one full-batch epoch under omega, stacked.
+Eigen::VectorXd firstStepGradient(const SyntheticSet& s, const Eigen::MatrixXd& omega, int k) {
+  RewardHeadsT<double> heads(smallHeads(0), s.data.featureDim(), int(omega.cols()), kHeadSeed);
+  heads.trainEpoch(s.data, omega, kEpochSeed);
+  const nn::EnsembleT<double>& head = heads.head(k);
+  Eigen::VectorXd g(head.numParams());
+  Eigen::Index at = 0;
+  for (int e = 0; e < head.size(); ++e) {
+    g.segment(at, head.member(e).numParams()) = head.member(e).grads();
+    at += head.member(e).numParams();
+  }
+  return g;
+}
+
+Eigen::VectorXd paramsOf(const nn::EnsembleT<double>& head) {
+  Eigen::VectorXd p(head.numParams());
+  Eigen::Index at = 0;
+  for (int e = 0; e < head.size(); ++e) {
+    p.segment(at, head.member(e).numParams()) = head.member(e).params();
+    at += head.member(e).numParams();
+  }
+  return p;
+}
+
+TEST(RewardHeadsMStep, ClusterWeightedZeroDoesNotMove) {
+  const SyntheticSet s = twoUsers();
+  RewardHeadsT<double> heads(smallHeads(8), s.data.featureDim(), 2, kHeadSeed);
+  const Eigen::VectorXd before0 = paramsOf(heads.head(0)), before1 = paramsOf(heads.head(1));
+  Eigen::MatrixXd omega(2, 2);
+  omega << 1, 0,  // cluster 1 sees every user with weight 0
+      1, 0;
+  for (int epoch = 0; epoch < 3; ++epoch) heads.trainEpoch(s.data, omega, kEpochSeed + epoch);
+  EXPECT_EQ(paramsOf(heads.head(1)), before1);
+  EXPECT_GT((paramsOf(heads.head(0)) - before0).norm(), 1e-4);
+}
+
+TEST(RewardHeadsMStep, UserWeightedZeroAddsNothing) {
+  const SyntheticSet s = twoUsers();
+  Eigen::MatrixXd only0(2, 1), both(2, 1);
+  only0 << 1, 0;
+  both << 1, 1;
+  const Eigen::VectorXd g_only0 = firstStepGradient(s, only0, 0);
+  const Eigen::VectorXd g_both = firstStepGradient(s, both, 0);
+  ASSERT_GT(g_only0.norm(), 0.0);
+  // User 1's labels are in the batch but weigh nothing: the gradient is user 0's alone.
+  Eigen::MatrixXd only1(2, 1);
+  only1 << 0, 1;
+  const Eigen::VectorXd g_only1 = firstStepGradient(s, only1, 0);
+  EXPECT_LE((g_both - g_only0 - g_only1).norm(), 1e-12 * g_both.norm());
+  EXPECT_GT((g_both - g_only0).norm(), 1e-3 * g_both.norm());  // user 1 does count at weight 1
+}
+
+TEST(RewardHeadsMStep, GradientScalesWithTheLeakyWeight) {
+  const SyntheticSet s = twoUsers();
+  Eigen::MatrixXd e0(2, 1), e1(2, 1);
+  e0 << 1, 0;
+  e1 << 0, 1;
+  const Eigen::VectorXd g0 = firstStepGradient(s, e0, 0), g1 = firstStepGradient(s, e1, 0);
+  for (const double nu : {0.05, 0.3, 2.0}) {
+    Eigen::MatrixXd scaled(2, 1), leaky(2, 1);
+    scaled << 0, nu;
+    leaky << 1, nu;
+    const Eigen::VectorXd g_scaled = firstStepGradient(s, scaled, 0);
+    EXPECT_LE((g_scaled - nu * g1).norm(), 1e-12 * nu * g1.norm()) << "nu " << nu;
+    const Eigen::VectorXd g_leaky = firstStepGradient(s, leaky, 0);
+    EXPECT_LE((g_leaky - g0 - nu * g1).norm(), 1e-12 * g_leaky.norm()) << "nu " << nu;
+  }
+}
+
+TEST(RewardHeadsMStep, OmegaShapeIsChecked) {
+  const SyntheticSet s = twoUsers();
+  RewardHeadsT<double> heads(smallHeads(8), s.data.featureDim(), 2, kHeadSeed);
+  EXPECT_THROW(heads.trainEpoch(s.data, Eigen::MatrixXd::Ones(2, 3), 0), Error);
+  EXPECT_THROW(heads.trainEpoch(s.data, Eigen::MatrixXd::Ones(3, 2), 0), Error);
+}
+
+// The float heads read the feature cache in place; the double heads gather a copy. Same seed,
+// same data: the scores agree to float precision before training and stay close after a few
+// minibatch epochs of the leaky M-step.
+TEST(RewardHeadsPrecision, FloatAndDoubleAgree) {
+  const SyntheticSet s = twoUsers();
+  const RewardHeadConfig config = smallHeads(8);
+  RewardHeadsT<float> f(config, s.data.featureDim(), 2, kHeadSeed);
+  RewardHeadsT<double> d(config, s.data.featureDim(), 2, kHeadSeed);
+  const Eigen::MatrixXd f0 = f.segmentScores(s.data), d0 = d.segmentScores(s.data);
+  ASSERT_EQ(f0.rows(), 4);
+  ASSERT_EQ(f0.cols(), s.data.numSegments());
+  EXPECT_LE((f0 - d0).cwiseAbs().maxCoeff(), 1e-5 * (1 + d0.cwiseAbs().maxCoeff()));
+
+  Eigen::MatrixXd omega(2, 2);
+  omega << 1, 0.05, 0.05, 1;
+  double loss_f = 0, loss_d = 0;
+  for (int epoch = 0; epoch < 3; ++epoch) {
+    loss_f = f.trainEpoch(s.data, omega, kEpochSeed + epoch);
+    loss_d = d.trainEpoch(s.data, omega, kEpochSeed + epoch);
+  }
+  EXPECT_NEAR(loss_f, loss_d, 1e-4 * std::fabs(loss_d));
+  const Eigen::MatrixXd ll_f = f.userLogLikelihood(s.data), ll_d = d.userLogLikelihood(s.data);
+  EXPECT_LE((ll_f - ll_d).cwiseAbs().maxCoeff(), 1e-4 * ll_d.cwiseAbs().maxCoeff());
+  // Training moved the heads, so the agreement above is not just that of the initial weights.
+  EXPECT_GT((d.segmentScores(s.data) - d0).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+}  // namespace
+}  // namespace prec::learning
