@@ -65,6 +65,14 @@ eval:
   segment_length: 50
   egalitarian_fraction: 0.3
   ks: [2, 3, 5]
+gate:                     # ours: the validation gate a policy must pass to be deployed (docs/deploy.md)
+  rollout_episodes: 20    # seeded sim episodes per policy (the paper's evaluation count)
+  rollout_max_steps: 1000 # step budget per episode (the env's time limit)
+  rollout_seed: 0         # episode e resets with deriveSeed(rollout_seed, e); same for every cluster
+  max_termination_rate: 0.2   # at most this share of the episodes may end in a fall
+  min_heldout_accuracy: 0.6   # the head's sign accuracy on its users' held-out 0/1 labels
+  heldout_share: 0.2      # share of each user's labels kept out of training for that check
+  reward_margin: 0.0      # learned reward per step on its own rollouts minus the pool mean, at least
 deploy:                   # ours: signed policy bundles (docs/deploy.md)
   # Paths are relative to the working directory, or absolute. `prec keys generate --out DIR`
   # writes DIR/prec_signing.key and DIR/prec_signing.pub.
