@@ -18,7 +18,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/prec_flags.cmake)
 
 catkin_package(
   INCLUDE_DIRS . ${EIGEN3_INCLUDE_DIR}
-  LIBRARIES prec_core_util prec_core_nn prec_core_data prec_core_world prec_core_users prec_core_learning prec_core_eval prec_core_policy prec_core_deploy prec_core_pipeline
+  LIBRARIES prec_core_util prec_core_robots prec_core_nn prec_core_data prec_core_world prec_core_users prec_core_learning prec_core_eval prec_core_policy prec_core_deploy prec_core_pipeline
   CFG_EXTRAS prec_flags.cmake)
 
 # One library per module, so a module builds and tests on its own (building nn_test
@@ -27,21 +27,44 @@ catkin_package(
 # prec_core is the aggregate that nodes and the CLI link.
 #   module    depends on
 set(PREC_DEPS_util     "")
+set(PREC_DEPS_robots   util)
 set(PREC_DEPS_nn       util)
-set(PREC_DEPS_data     util)
-set(PREC_DEPS_world    util nn data)
-set(PREC_DEPS_users    util data)
+set(PREC_DEPS_data     util robots)
+set(PREC_DEPS_world    util nn data robots)
+set(PREC_DEPS_users    util data robots)
 set(PREC_DEPS_learning util nn data)  # never users: learning must not see ground truth
 set(PREC_DEPS_eval     util data users learning world)
 set(PREC_DEPS_policy   util nn data learning)
 set(PREC_DEPS_deploy   util nn data world learning policy)
 set(PREC_DEPS_pipeline util nn data world learning policy deploy)
-set(PREC_MODULES util nn data world users learning eval policy deploy pipeline)
+set(PREC_MODULES util robots nn data world users learning eval policy deploy pipeline)
+
+# Robots: one folder per robot, world/robots/<name>/. Its <name>_info.cpp (MuJoCo-free facts,
+# `robots::RobotInfo <name>Info()`) goes into robots, the rest (`world::RobotSpec <name>Spec()`,
+# the MJCF) into world. robot_list.inc lists the folders for both registries, so a robot is
+# added by adding its folder (docs/robots.md).
+file(GLOB PREC_ROBOT_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/world/robots/*)
+set(PREC_ROBOT_LIST "")
+foreach(dir ${PREC_ROBOT_DIRS})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(robot ${dir} NAME)
+    string(APPEND PREC_ROBOT_LIST "PREC_ROBOT(${robot})\n")
+  endif()
+endforeach()
+set(PREC_ROBOT_LIST_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated/robots)
+file(CONFIGURE OUTPUT ${PREC_ROBOT_LIST_DIR}/robot_list.inc CONTENT "${PREC_ROBOT_LIST}")
 
 set(PREC_MODULE_LIBS)
 foreach(mod ${PREC_MODULES})
   file(GLOB_RECURSE mod_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/*.cpp)
   list(FILTER mod_sources EXCLUDE REGEX "_(test|bench)\\.cpp$")
+  if(mod STREQUAL "world")
+    list(FILTER mod_sources EXCLUDE REGEX "/world/robots/[^/]+/[^/]+_info\\.cpp$")
+  elseif(mod STREQUAL "robots")
+    file(GLOB robot_infos CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/world/robots/*/*_info.cpp)
+    list(APPEND mod_sources ${robot_infos})
+  endif()
   set(lib prec_core_${mod})
   if(mod_sources)
     add_library(${lib} ${mod_sources})
@@ -73,6 +96,8 @@ endfunction()
 prec_module_link(nn ${OPENBLAS_LIB})
 prec_module_link(data ${HDF5_C_LIBRARIES} ${SQLITE3_LIB})
 prec_module_link(world ${MUJOCO_LIB})
+target_include_directories(prec_core_robots PRIVATE ${PREC_ROBOT_LIST_DIR})
+target_include_directories(prec_core_world PRIVATE ${PREC_ROBOT_LIST_DIR})
 prec_module_link(deploy ${SODIUM_LIB} nlohmann_json::nlohmann_json)
 # OpenBLAS sits under util because EIGEN_USE_BLAS is set for every target (prec_flags.cmake).
 prec_module_link(util yaml-cpp ${OPENBLAS_LIB})
@@ -91,6 +116,10 @@ if(CATKIN_ENABLE_TESTING)
       prec_set_flags(${name})
     endforeach()
   endforeach()
+  # The toy robot's test also describes its rollouts (a test-only edge, world to users).
+  if(TARGET world_toy_robot_test)
+    target_link_libraries(world_toy_robot_test prec_core_users)
+  endif()
 endif()
 
 if(benchmark_FOUND)

@@ -8,6 +8,7 @@
 #include "command.h"
 #include "eval/clustering_experiment.h"
 #include "learning/baselines/clustering_method.h"
+#include "robots/robot_info.h"
 #include "users/preference_dists.h"
 #include "util/config.h"
 #include "util/error.h"
@@ -53,8 +54,7 @@ int runEval(const std::vector<std::string>& args) {
   const Flags f(args, 2);
   eval::ClusteringExperimentSpec spec;
   const std::string envs = f.get("envs", "all");
-  spec.envs = envs == "all" ? std::vector<std::string>{"hopper", "walker2d", "halfcheetah", "ant"}
-                            : split(envs);
+  spec.envs = envs == "all" ? robots::robotNames() : split(envs);
   const std::string dists = f.get("dists", "all");
   spec.dists = dists == "all" ? users::distNames() : split(dists);
   spec.ks = numbers<int>("k", f.get("k", "2,3,5"));

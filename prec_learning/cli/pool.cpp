@@ -13,6 +13,7 @@
 #include "command.h"
 #include "data/pool.h"
 #include "data/pool_import.h"
+#include "robots/robot_info.h"
 #include "users/descriptors.h"
 #include "users/spread.h"
 #include "util/error.h"
@@ -103,7 +104,7 @@ int describe(const Flags& f) {
     const double mean = t.sum / static_cast<double>(t.episodes);
     std::printf("%-8s %8zu %11zu %6zu %10.1f %10.1f %10.1f %8.1f\n",
                 data::tierName(static_cast<data::Tier>(tier)), t.episodes, t.transitions, t.falls,
-                mean, t.min, t.max, world::d4rlScore(pool.env, mean));
+                mean, t.min, t.max, robots::d4rlScore(pool.env, mean));
   }
   std::printf(
       "(returns of episodes cut at the tier's budget are partial; d4rl = normalised "
@@ -141,13 +142,13 @@ int probe(const Flags& f) {
     std::printf(
         "episode %lld: %d steps%s, return %.1f (d4rl %.1f), %.2f m/s, %.2f cpu-ms/step, "
         "%.2f wall-ms/step, style %s\n",
-        k, st.length, st.fell ? " FELL" : "", st.ret, world::d4rlScore(env_name, st.ret),
+        k, st.length, st.fell ? " FELL" : "", st.ret, robots::d4rlScore(env_name, st.ret),
         st.distance / (st.length * env->dt()), 1e3 * cpu / st.length, 1e3 * wall / st.length,
         behaviour->episodeStyle().c_str());
     std::fflush(stdout);
   }
   const double mean = sum / static_cast<double>(episodes);
-  std::printf("mean return %.1f, d4rl %.1f\n", mean, world::d4rlScore(env_name, mean));
+  std::printf("mean return %.1f, d4rl %.1f\n", mean, robots::d4rlScore(env_name, mean));
   return 0;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "command.h"
+#include "robots/robot_info.h"
 #include "util/config.h"
 #include "util/error.h"
 #include "util/progress.h"
@@ -96,7 +97,7 @@ int train(const Flags& f) {
   std::printf(
       "wrote %s: %d iterations, %lld env steps, %.1f s; last eval return %.1f (d4rl %.1f)\n",
       out.c_str(), last.iteration, last.env_steps, seconds, last.eval_return,
-      world::d4rlScore(env, last.eval_return));
+      robots::d4rlScore(env, last.eval_return));
   return 0;
 }
 
@@ -119,10 +120,10 @@ int eval(const Flags& f) {
                                                       static_cast<int>(steps));
     sum += o.env_return;
     std::printf("episode %lld: %d steps%s, return %.1f (d4rl %.1f)\n", k, o.length,
-                o.fell ? " FELL" : "", o.env_return, world::d4rlScore(p.env, o.env_return));
+                o.fell ? " FELL" : "", o.env_return, robots::d4rlScore(p.env, o.env_return));
   }
   const double mean = sum / static_cast<double>(episodes);
-  std::printf("mean return %.1f, d4rl %.1f\n", mean, world::d4rlScore(p.env, mean));
+  std::printf("mean return %.1f, d4rl %.1f\n", mean, robots::d4rlScore(p.env, mean));
   return 0;
 }
 

@@ -11,6 +11,7 @@
 #include "command.h"
 #include "data/label_io.h"
 #include "data/pool.h"
+#include "robots/robot_info.h"
 #include "users/noise_rates.h"
 #include "users/preference_dists.h"
 #include "users/scripted_users.h"
@@ -25,7 +26,7 @@ const char* kUsage =
     "usage: prec users sample --env E --dist D --users N --labels M --noise 0|1|2 --seed S\n"
     "                          --pool FILE --out labels.h5 [--config DIR] [--eta 0.5]\n"
     "       prec users sample-all --pools DIR_OR_PATTERN --out DIR [--users 30 --labels 50\n"
-    "                          --seed 0 --envs hopper,walker2d,halfcheetah,ant]\n"
+    "                          --seed 0 --envs ENV,... (default: every robot)]\n"
     "       prec users noise-rates --pools DIR_OR_PATTERN [--seeds 3 --users 30 --labels 50]\n"
     "       prec users describe --pool FILE [--csv phi.csv]\n"
     "       prec users calibrate --pool FILE [--speed-quantile 50] [--holdout]\n"
@@ -99,7 +100,7 @@ int sample(const Flags& f) {
 int sampleAll(const Flags& f) {
   const std::string pattern = f.require("pools");
   const std::string out_dir = f.require("out");
-  const auto envs = splitList(f.get("envs", "hopper,walker2d,halfcheetah,ant"));
+  const auto envs = splitList(f.get("envs", robots::robotNameList(",")));
   const auto& dists = users::distNames();
   ProgressBar bar("users sample-all", envs.size() * dists.size() * 3);
   for (const auto& env : envs) {
@@ -125,7 +126,7 @@ int sampleAll(const Flags& f) {
 int noiseRates(const Flags& f) {
   const std::string pattern = f.require("pools");
   const int seeds = static_cast<int>(f.getInt("seeds", 3));
-  const auto envs = splitList(f.get("envs", "hopper,walker2d,halfcheetah,ant"));
+  const auto envs = splitList(f.get("envs", robots::robotNameList(",")));
   users::SampleSpec s = spec(f);
   std::printf(
       "| env | noise | labels | changed | value changed | skipped | paper |"

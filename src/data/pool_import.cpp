@@ -6,23 +6,19 @@
 #include <utility>
 
 #include "data/h5file.h"
+#include "robots/robot_info.h"
 #include "util/error.h"
 
 namespace prec::data {
 
 namespace {
 
-struct EnvDims {
-  const char* name;
-  int obs;
-  int act;
-};
-// Observation/action dims of the four robots (FACTS.md); ant also in D4RL's 111-dim form.
-constexpr EnvDims kEnvDims[] = {{"hopper", 11, 3},
-                                {"walker2d", 17, 6},
-                                {"halfcheetah", 17, 6},
-                                {"ant", 27, 8},
-                                {"ant", 111, 8}};
+// Whether a dataset of these dims can hold the robot's observations and actions.
+bool fitsDims(const robots::RobotInfo& r, int obs_dim, int act_dim) {
+  if (act_dim != r.act_dim) return false;
+  return obs_dim == r.obs_dim ||
+         std::count(r.dataset_obs_dims.begin(), r.dataset_obs_dims.end(), obs_dim) > 0;
+}
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),
@@ -30,14 +26,18 @@ std::string lower(std::string s) {
   return s;
 }
 
-// An env name mentioned in free metadata text ("mujoco/hopper/expert-v0", "Ant-v5").
+// A robot named in free metadata text ("mujoco/hopper/expert-v0", "Ant-v5") as a whole word,
+// so that "antmaze" is not the ant.
 std::string envFromText(const std::string& text) {
-  std::string t = lower(text);
-  for (const char* name : {"halfcheetah", "walker2d", "hopper"})
-    if (t.find(name) != std::string::npos) return name;
-  if (t.find("ant-v") != std::string::npos || t.find("/ant/") != std::string::npos ||
-      t.find("\"ant") != std::string::npos || t == "ant")
-    return "ant";
+  const std::string t = lower(text);
+  auto boundary = [&](std::size_t i) {
+    return i >= t.size() || !std::isalnum(static_cast<unsigned char>(t[i]));
+  };
+  for (const std::string& name : robots::robotNames()) {
+    for (std::size_t at = t.find(name); at != std::string::npos; at = t.find(name, at + 1)) {
+      if ((at == 0 || boundary(at - 1)) && boundary(at + name.size())) return name;
+    }
+  }
   return "";
 }
 
@@ -73,25 +73,21 @@ void finish(Pool& p, const ImportOptions& options, const std::string& path) {
 std::string resolveEnv(const std::string& hint, int obs_dim, int act_dim,
                        const std::string& where) {
   std::vector<std::string> fits;
-  for (const auto& d : kEnvDims)
-    if (d.obs == obs_dim && d.act == act_dim) fits.push_back(d.name);
+  for (const std::string& name : robots::robotNames())
+    if (fitsDims(robots::robotInfo(name), obs_dim, act_dim)) fits.push_back(name);
   if (!hint.empty()) {
-    bool known = false;
-    for (const auto& d : kEnvDims) known = known || hint == d.name;
-    if (!known)
-      throw Error(
-          msg(where, ": env '", hint, "' is not one of hopper, walker2d, halfcheetah, ant"));
+    if (!robots::isRobot(hint)) throw Error(msg(where, ": ", robots::unknownRobot(hint).what()));
     if (std::find(fits.begin(), fits.end(), hint) == fits.end())
       throw Error(msg(where, ": obs_dim ", obs_dim, " / act_dim ", act_dim, " do not match env '",
                       hint, "'"));
     return hint;
   }
   if (fits.size() == 1) return fits[0];
-  if (fits.empty())
-    throw Error(msg(where, ": obs_dim ", obs_dim, " / act_dim ", act_dim,
-                    " match none of hopper, walker2d, halfcheetah, ant"));
-  throw Error(msg(where, ": obs_dim ", obs_dim, " / act_dim ", act_dim,
-                  " fit both walker2d and halfcheetah; name the env (--env)"));
+  const std::string dims = msg(where, ": obs_dim ", obs_dim, " / act_dim ", act_dim);
+  if (fits.empty()) throw Error(msg(dims, " match none of ", robots::robotNameList()));
+  std::string both;
+  for (const std::string& name : fits) both += (both.empty() ? "" : " and ") + name;
+  throw Error(msg(dims, " fit ", both, "; name the env (--env)"));
 }
 
 Pool importD4rl(const std::string& path, const ImportOptions& options) {

@@ -25,8 +25,9 @@ Pool importMinari(const std::string& path, const ImportOptions& options = {});
 Pool importPool(const std::string& format, const std::string& path,
                 const ImportOptions& options = {});
 
-// The env whose (obs_dim, act_dim) these are, checked against `hint` when given (ant accepts
-// 27 or D4RL's 111). walker2d and halfcheetah share dims, so a hint is then required.
+// The registered robot whose (obs_dim, act_dim) these are (robots::RobotInfo: obs_dim or one of
+// dataset_obs_dims, so ant accepts 27 or D4RL's 111), checked against `hint` when given.
+// walker2d and halfcheetah share dims, so a hint is then required.
 std::string resolveEnv(const std::string& hint, int obs_dim, int act_dim, const std::string& where);
 
 }  // namespace prec::data

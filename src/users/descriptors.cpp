@@ -4,61 +4,56 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "robots/robot_info.h"
 #include "util/error.h"
 
 namespace prec::users {
 namespace {
 
-// Where each per-step quantity sits in an env's observation (FACTS.md layouts).
-// Planar robots: qpos[1:] = z, pitch, joints; then qvel = vx, vz, pitch rate, joint rates.
-// Ant: qpos[2:] = z, quat (w,x,y,z), 8 joints; qvel = v (3), angular velocity (3), 8 joint rates.
+// Where each per-step quantity sits in the robot's observation, from its named ranges
+// (robots/robot_info.h). The first obs_min entries follow the layout; datasets may append more
+// (the ant's contact forces).
 struct Layout {
-  bool planar = true;
+  bool planar = true;  // tilt from the pitch angle, else from the base quaternion
+  bool gait = true;    // the descriptor family: gait (walkers) or heading (runners)
   int joints = 0;
-  int obs_min = 0;  // the first obs_min entries follow the layout (ant may carry contact forces)
-  int vel = 0;      // index of vx
-  int joint_vel = 0;
+  int obs_min = 0;
+  int vel = 0;        // vx, then the second planar velocity component
+  int joint_vel = 0;  // joint rates
+  int tilt = 0;       // the pitch, or the quaternion w, x, y, z
+  int tilt_rate = 0;  // the pitch rate, or the angular velocity about body x, y
 };
 
 Layout layoutFor(const std::string& env) {
+  const robots::RobotInfo& r = robots::robotInfo(env);
   Layout l;
-  if (env == "hopper") {
-    l.joints = 3;
-  } else if (env == "walker2d" || env == "halfcheetah") {
-    l.joints = 6;
-  } else if (env == "ant") {
-    l.planar = false;
-    l.joints = 8;
-    l.obs_min = 27;
-    l.vel = 13;
-    l.joint_vel = 19;
-    return l;
-  } else {
-    throw Error(
-        msg("descriptors: env '", env, "' is not one of hopper, walker2d, halfcheetah, ant"));
-  }
-  l.obs_min = 5 + 2 * l.joints;
-  l.vel = 2 + l.joints;
-  l.joint_vel = 5 + l.joints;
+  l.planar = !r.free_base;
+  l.gait = r.descriptor_family == robots::DescriptorFamily::kGait;
+  l.joints = r.range(robots::kJointVelocities).size;
+  l.obs_min = r.obs_dim;
+  l.vel = r.range(robots::kRootVelocity).start;
+  l.joint_vel = r.range(robots::kJointVelocities).start;
+  l.tilt = r.range(l.planar ? robots::kTorsoPitch : robots::kTorsoOrientation).start;
+  l.tilt_rate = r.range(l.planar ? robots::kPitchRate : robots::kAngularVelocity).start;
   return l;
 }
 
 bool isLocomotionWalker(const std::string& env) {
-  return env == "hopper" || env == "walker2d";
+  return layoutFor(env).gait;
 }
 
-// Torso tilt from upright (rad) and its rate: planar pitch, or the ant's angle between body z
-// and world z from the quaternion with its roll/pitch angular velocity.
+// Torso tilt from upright (rad) and its rate: planar pitch, or the free base's angle between
+// body z and world z from the quaternion with its roll/pitch angular velocity.
 void tilt(const Layout& l, const float* o, double* angle, double* rate) {
   if (l.planar) {
     // Wrapped to (-pi, pi]: the cheetah's pitch hinge is unbounded and can turn over fully.
-    *angle = std::atan2(std::sin(double(o[1])), std::cos(double(o[1])));
-    *rate = o[l.vel + 2];
+    *angle = std::atan2(std::sin(double(o[l.tilt])), std::cos(double(o[l.tilt])));
+    *rate = o[l.tilt_rate];
     return;
   }
-  const double w = o[1], x = o[2], y = o[3], z = o[4];
+  const double w = o[l.tilt], x = o[l.tilt + 1], y = o[l.tilt + 2], z = o[l.tilt + 3];
   *angle = 2.0 * std::atan2(std::sqrt(x * x + y * y), std::sqrt(w * w + z * z));
-  *rate = std::hypot(static_cast<double>(o[l.vel + 3]), static_cast<double>(o[l.vel + 4]));
+  *rate = std::hypot(static_cast<double>(o[l.tilt_rate]), static_cast<double>(o[l.tilt_rate + 1]));
 }
 
 // Postural stability raw: sqrt(sum_t u_t (theta_t^2 + (tau * omega_t)^2)), rad.
@@ -220,8 +215,7 @@ Eigen::Vector3d rawDescriptors(const DescriptorParams& p, const SegmentView& seg
     throw Error(msg("segment act_dim ", seg.act_dim, " is not ", p.env, "'s ", l.joints));
   if (static_cast<int>(u.size()) != seg.length)
     throw Error(msg("step weights: size ", u.size(), " is not the segment length ", seg.length));
-  if (isLocomotionWalker(p.env))
-    return {energyRaw(l, seg, u), postureRaw(p, l, seg, u), gaitRaw(l, seg, u)};
+  if (l.gait) return {energyRaw(l, seg, u), postureRaw(p, l, seg, u), gaitRaw(l, seg, u)};
   return {postureRaw(p, l, seg, u), directionRaw(l, seg, u), speedRaw(p, l, seg, u)};
 }
 

@@ -1,7 +1,10 @@
 #pragma once
 // The trajectory descriptors phi_e(tau) in [0,1]^3 (docs/users.md has every formula).
-//   hopper, walker2d:    [energy efficiency, postural stability, gait regularity]
-//   halfcheetah, ant:    [postural stability, directional consistency, target-speed tracking]
+// The robot's descriptor family (robots::RobotInfo) picks the three components:
+//   gait (hopper, walker2d):        [energy efficiency, postural stability, gait regularity]
+//   heading (halfcheetah, ant):     [postural stability, directional consistency, target-speed
+//                                    tracking]
+// and its named observation ranges say where each per-step quantity sits.
 // Each component is a weighted statistic of per-step quantities with step weights u_t
 // (uniform by default; the myopic noise passes u_t proportional to lambda^(T-t)), mapped to
 // [0,1] by a calibrated logistic squash of its logarithm. The constants live in
@@ -46,7 +49,7 @@ DescriptorParams loadDescriptorParams(const std::string& yaml_path, const std::s
 // Default location: <source>/config/descriptors.yaml.
 std::string defaultDescriptorConfig();
 
-// Index of the forward velocity vx in the env's observation (FACTS.md layouts).
+// Index of the forward velocity vx in the env's observation (its root_velocity range).
 int forwardVelocityIndex(const std::string& env);
 
 std::vector<double> uniformWeights(int length);

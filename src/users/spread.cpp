@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "robots/robot_info.h"
 #include "users/scripted_users.h"
 #include "util/error.h"
 
@@ -110,7 +111,7 @@ std::string formatSpread(const SpreadStats& s) {
 DescriptorParams calibrate(const data::Pool& pool, DescriptorParams p, double speed_quantile) {
   const auto n = static_cast<std::int64_t>(pool.segment_starts.size());
   if (n < 20) throw Error(msg("calibration needs at least 20 segments, the pool has ", n));
-  if (p.env == "halfcheetah" || p.env == "ant") {
+  if (robots::robotInfo(p.env).descriptor_family == robots::DescriptorFamily::kHeading) {
     std::vector<double> speeds;
     for (std::int64_t j = 0; j < n; ++j) speeds.push_back(meanForwardSpeed(pool, j));
     p.target_speed = percentile(speeds, speed_quantile);
@@ -141,7 +142,7 @@ data::Pool everyOtherSegment(const data::Pool& pool, int parity) {
 }
 
 std::string formatCalibration(const DescriptorParams& p) {
-  const bool walker = p.env == "hopper" || p.env == "walker2d";
+  const bool walker = robots::robotInfo(p.env).descriptor_family == robots::DescriptorFamily::kGait;
   const char* keys_w[3] = {"energy", "posture", "gait"};
   const char* keys_c[3] = {"posture", "direction", "speed"};
   std::ostringstream o;

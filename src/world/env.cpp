@@ -2,20 +2,17 @@
 
 #include "util/error.h"
 #include "world/mujoco_env.h"
+#include "world/robot_registry.h"
 
 namespace prec::world {
 
-const std::vector<std::string>& envNames() {
-  static const std::vector<std::string> kNames = {"hopper", "walker2d", "halfcheetah", "ant"};
-  return kNames;
-}
-
 std::unique_ptr<Env> makeEnv(const std::string& name) {
-  if (name == "hopper") return std::make_unique<MujocoEnv>(hopperSpec());
-  if (name == "walker2d") return std::make_unique<MujocoEnv>(walker2dSpec());
-  if (name == "halfcheetah") return std::make_unique<MujocoEnv>(halfcheetahSpec());
-  if (name == "ant") return std::make_unique<MujocoEnv>(antSpec());
-  throw Error(msg("env: value '", name, "' is not one of hopper, walker2d, halfcheetah, ant"));
+  const robots::RobotInfo& info = robots::robotInfo(name);
+  auto env = std::make_unique<MujocoEnv>(robotSpec(name));
+  if (env->obsDim() != info.obs_dim || env->actDim() != info.act_dim)
+    throw Error(msg("robot '", name, "': its model gives obs_dim ", env->obsDim(), " / act_dim ",
+                    env->actDim(), ", its RobotInfo says ", info.obs_dim, " / ", info.act_dim));
+  return env;
 }
 
 }  // namespace prec::world

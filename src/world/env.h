@@ -1,7 +1,7 @@
 #pragma once
 // The robot environments: one MuJoCo model plus its observation, reward and health rules
-// (see shared FACTS.md). Implementations live in world/<robot>.cpp; this header is the
-// contract used by the pool generators, the sim node and the evaluation rollouts.
+// (docs/robots.md). Each robot lives in world/robots/<name>/; this header is the contract used
+// by the pool generators, the sim node and the evaluation rollouts.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -32,13 +32,13 @@ class Env {
  public:
   virtual ~Env() = default;
 
-  virtual const std::string& name() const = 0;  // hopper | walker2d | halfcheetah | ant
+  virtual const std::string& name() const = 0;  // a name of robots::robotNames()
   virtual int obsDim() const = 0;
   virtual int actDim() const = 0;
   virtual double dt() const = 0;  // timestep * frame_skip
   virtual int maxSteps() const { return 1000; }
 
-  // Seeded reset noise as FACTS.md describes; returns the first observation.
+  // Seeded reset noise as the robot's spec sets it; returns the first observation.
   virtual Eigen::VectorXd reset(std::uint64_t seed) = 0;
   // Throws prec::Error for a wrong-size or non-finite action. Actions are clipped to ctrlrange.
   virtual StepResult step(const Eigen::VectorXd& action) = 0;
@@ -53,9 +53,8 @@ class Env {
   virtual double xPosition() const = 0;  // torso x, for velocity-based cost terms
 };
 
-// Names accepted by makeEnv, in the paper's order.
-const std::vector<std::string>& envNames();
-// Throws prec::Error naming the value when the env is unknown.
+// The registered robot of that name (robots::robotNames() lists them); throws
+// robots::unknownRobot(name) when there is none.
 std::unique_ptr<Env> makeEnv(const std::string& name);
 
 }  // namespace prec::world

@@ -25,7 +25,7 @@ void copyIn(const char* field, const std::string& env, const std::vector<double>
 }  // namespace
 
 MujocoEnv::MujocoEnv(RobotSpec spec)
-    : spec_(std::move(spec)), model_(loadModelFromString(spec_.name, spec_.xml)) {
+    : spec_(std::move(spec)), model_(loadModelFromString(spec_.name, spec_.mjcf)) {
   data_ = makeData(model_.get());
   obs_dim_ = world::obsDim(spec_, model_.get());
   dt_ = model_->opt.timestep * spec_.frame_skip;

@@ -1,5 +1,5 @@
 #pragma once
-// The one Env implementation: steps a RobotSpec's MuJoCo model as FACTS.md describes
+// The one Env implementation: steps a RobotSpec's MuJoCo model as Gym's MuJoCo tasks do
 // (ctrl, frame_skip x mj_step, mj_rnePostConstraint) and applies the spec's rules.
 #include "world/env.h"
 #include "world/mujoco_handles.h"

@@ -3,17 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "util/error.h"
+#include "world/robot_registry.h"
 
 namespace prec::world {
-
-RobotSpec robotSpec(const std::string& env) {
-  if (env == "hopper") return hopperSpec();
-  if (env == "walker2d") return walker2dSpec();
-  if (env == "halfcheetah") return halfcheetahSpec();
-  if (env == "ant") return antSpec();
-  throw Error(msg("env: value '", env, "' is not one of hopper, walker2d, halfcheetah, ant"));
-}
 
 void ctrlRange(const mjModel* m, std::vector<double>* lo, std::vector<double>* hi) {
   lo->clear();
@@ -30,7 +22,7 @@ PlannerTask::PlannerTask(std::string env, TaskWeights weights, TaskStyle style)
       weights_(weights),
       style_(style),
       spec_(robotSpec(env_)),
-      free_base_(env_ == "ant") {}
+      free_base_(robots::robotInfo(env_).free_base) {}
 
 double PlannerTask::tilt(const mjData* d) const {
   if (!free_base_) return d->qpos[2] - style_.lean;

@@ -59,7 +59,7 @@ class PlannerTask {
   // Cost of one env step that moved the torso from x_before; u and u_prev have model->nu.
   double stepCost(const mjModel* m, const mjData* d, double x_before, double dt, const double* u,
                   const double* u_prev) const;
-  // The robot's own health rule (world/<robot>.cpp; always true for halfcheetah).
+  // The robot's own health rule (world/robots/<name>/<name>.cpp; true when it has none).
   bool healthy(const mjModel* m, const mjData* d) const;
   // |e_up| beyond max_tilt or the torso above max_height (when set): a planner-only fall. The
   // rollout goes on and pays fall_penalty for each such step, so a robot that is already tilted
@@ -74,13 +74,10 @@ class PlannerTask {
   TaskWeights weights_;
   TaskStyle style_;
   RobotSpec spec_;
-  bool free_base_;  // ant: free joint (x, y, z, quaternion); else planar (x, z, pitch)
+  bool free_base_;  // free joint (x, y, z, quaternion), else planar (x, z, pitch)
 };
 
 // Each actuator's ctrlrange ([-1, 1] when the actuator is not limited).
 void ctrlRange(const mjModel* m, std::vector<double>* lo, std::vector<double>* hi);
-
-// The RobotSpec of an env name (throws prec::Error naming the value when unknown).
-RobotSpec robotSpec(const std::string& env);
 
 }  // namespace prec::world

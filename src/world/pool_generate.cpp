@@ -158,20 +158,6 @@ std::unique_ptr<Behaviour> makeTierBehaviour(const Env& env, const std::string& 
   return std::make_unique<MpcBehaviour>(env, s);
 }
 
-double d4rlScore(const std::string& env, double ret) {
-  struct Ref {
-    const char* env;
-    double random, expert;
-  };
-  static constexpr Ref kRefs[] = {{"hopper", -20.272305, 3234.3},
-                                  {"halfcheetah", -280.178953, 12135.0},
-                                  {"walker2d", 1.629008, 4592.3},
-                                  {"ant", -325.6, 3879.7}};
-  for (const Ref& r : kRefs)
-    if (env == r.env) return 100.0 * (ret - r.random) / (r.expert - r.random);
-  throw Error(msg("env: value '", env, "' has no D4RL reference returns"));
-}
-
 data::Pool generatePool(const GenerateOptions& o,
                         const std::function<void(std::size_t)>& progress) {
   const std::string config = o.config_path.empty() ? defaultPoolConfig() : o.config_path;

@@ -58,7 +58,4 @@ EpisodeStats runEpisode(Env& env, Behaviour& behaviour, std::uint64_t seed, int 
 std::unique_ptr<Behaviour> makeTierBehaviour(const Env& env, const std::string& yaml_path, int tier,
                                              int threads);
 
-// D4RL-normalised score 100 (R - R_random) / (R_expert - R_random), FACTS.md references.
-double d4rlScore(const std::string& env, double ret);
-
 }  // namespace prec::world

@@ -1,6 +1,7 @@
 #include "world/robot_spec.h"
 
 #include <algorithm>
+#include <utility>
 
 namespace prec::world {
 
@@ -15,10 +16,10 @@ void observe(const RobotSpec& spec, const mjModel* m, const mjData* d, double* o
     out[k++] = std::clamp(d->qvel[i], -spec.qvel_clip, spec.qvel_clip);
 }
 
-RobotSpec planarWalkerSpec(const std::string& name, const char* xml) {
+RobotSpec planarWalkerSpec(const std::string& name, std::string mjcf) {
   RobotSpec s;
   s.name = name;
-  s.xml = xml;
+  s.mjcf = std::move(mjcf);
   s.frame_skip = 4;
   s.obs_qpos_skip = 1;
   s.qvel_clip = 10;

@@ -1,6 +1,9 @@
 #pragma once
-// A robot is data plus one rule: its MJCF, frame skip, observation layout, reward weights,
-// reset noise, and its health predicate (shared FACTS.md). MujocoEnv runs any of them.
+// The simulation half of a robot: its MJCF, frame skip, observation construction, reward
+// weights, reset noise and health predicate, as the Gym/Gymnasium MuJoCo v4 tasks define them
+// (docs/robots.md). MujocoEnv runs any of them. Each robot defines its spec in
+// src/world/robots/<name>/<name>.cpp as `RobotSpec <name>Spec()`; world/robot_registry.h
+// looks them up by the name its robots::RobotInfo carries.
 #include <functional>
 #include <limits>
 #include <string>
@@ -11,7 +14,7 @@ namespace prec::world {
 
 struct RobotSpec {
   std::string name;
-  const char* xml = nullptr;
+  std::string mjcf;
   int frame_skip = 1;
   // Observation: qpos[obs_qpos_skip:] followed by clip(qvel, +-qvel_clip).
   int obs_qpos_skip = 1;
@@ -34,11 +37,6 @@ void observe(const RobotSpec& spec, const mjModel* m, const mjData* d, double* o
 
 // Hopper and Walker2d share everything but the model and the health rule: frame skip 4,
 // obs qpos[1:] + clip(qvel, 10), reward weights 1 and 1e-3, reset noise U(+-5e-3).
-RobotSpec planarWalkerSpec(const std::string& name, const char* xml);
-
-RobotSpec hopperSpec();
-RobotSpec walker2dSpec();
-RobotSpec halfcheetahSpec();
-RobotSpec antSpec();
+RobotSpec planarWalkerSpec(const std::string& name, std::string mjcf);
 
 }  // namespace prec::world

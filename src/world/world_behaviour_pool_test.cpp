@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "data/pool.h"
+#include "robots/robot_info.h"
 #include "util/error.h"
 #include "world/pool_generate.h"
 
@@ -107,7 +108,8 @@ TEST(PoolGenerate, ParsesMixAndConfigWithClearErrors) {
   }
   std::remove(config.c_str());
   // The committed config has both tiers for every robot.
-  for (const auto& env : envNames()) EXPECT_NO_THROW(loadGeneratorConfig(defaultPoolConfig(), env));
+  for (const auto& env : robots::robotNames())
+    EXPECT_NO_THROW(loadGeneratorConfig(defaultPoolConfig(), env));
 }
 
 TEST(PoolGenerate, ReadsOptionalWeightsAndThePriorPath) {
@@ -136,10 +138,10 @@ TEST(PoolGenerate, ReadsOptionalWeightsAndThePriorPath) {
 }
 
 TEST(PoolGenerate, D4rlScoreUsesTheReferenceReturns) {
-  EXPECT_NEAR(d4rlScore("hopper", -20.272305), 0.0, 1e-9);
-  EXPECT_NEAR(d4rlScore("hopper", 3234.3), 100.0, 1e-9);
-  EXPECT_NEAR(d4rlScore("ant", (-325.6 + 3879.7) / 2), 50.0, 1e-9);
-  EXPECT_THROW(d4rlScore("humanoid", 0), Error);
+  EXPECT_NEAR(robots::d4rlScore("hopper", -20.272305), 0.0, 1e-9);
+  EXPECT_NEAR(robots::d4rlScore("hopper", 3234.3), 100.0, 1e-9);
+  EXPECT_NEAR(robots::d4rlScore("ant", (-325.6 + 3879.7) / 2), 50.0, 1e-9);
+  EXPECT_THROW(robots::d4rlScore("humanoid", 0), Error);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include "robots/robot_info.h"
 #include "util/error.h"
 #include "world/env.h"
 
@@ -104,7 +105,7 @@ TEST(WorldEnv, UnknownEnvNamesTheValue) {
 }
 
 TEST(WorldEnv, BadActionsGetClearErrors) {
-  for (const std::string& name : envNames()) {
+  for (const std::string& name : robots::robotNames()) {
     auto env = makeEnv(name);
     env->reset(1);
     const Eigen::VectorXd before = env->observation();
@@ -133,7 +134,7 @@ TEST(WorldEnv, BadActionsGetClearErrors) {
 }
 
 TEST(WorldEnv, SameSeedAndActionsAreBitIdentical) {
-  for (const std::string& name : envNames()) {
+  for (const std::string& name : robots::robotNames()) {
     auto a = makeEnv(name);
     auto b = makeEnv(name);
     EXPECT_TRUE(bitEqual(a->reset(42), b->reset(42))) << name;
@@ -160,7 +161,7 @@ TEST(WorldEnv, ResetNoiseStaysInItsRange) {
 }
 
 TEST(WorldEnv, SnapshotRestoreIsExact) {
-  for (const std::string& name : envNames()) {
+  for (const std::string& name : robots::robotNames()) {
     auto env = makeEnv(name);
     env->reset(9);
     std::mt19937_64 rng(11);

@@ -1,4 +1,4 @@
-// Termination, truncation and reward rules of FACTS.md, on hand-set states.
+// Termination, truncation and reward rules of the robots (docs/robots.md), on hand-set states.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <mujoco/mujoco.h>
 
 #include "world/env.h"
-#include "world/robot_spec.h"
+#include "world/robot_registry.h"
 
 namespace prec::world {
 namespace {
@@ -56,7 +56,7 @@ TEST(WorldRules, AntHealth) {
   EXPECT_TRUE(terminatesFrom("ant", {{2, 1.3}}));  // z > 1.0
   // z < 0.2 and non-finite states, on the rule itself (MuJoCo would resolve the penetration).
   auto env = makeEnv("ant");
-  const RobotSpec spec = antSpec();
+  const RobotSpec& spec = robotSpec("ant");
   mjData* d = env->data();
   env->reset(0);
   EXPECT_TRUE(spec.healthy(env->model(), d));

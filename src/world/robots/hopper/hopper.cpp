@@ -1,9 +1,13 @@
+// Hopper's simulation: the MJCF, step and reset rules and the health predicate.
 #include <cmath>
 
-#include "world/models/models.h"
 #include "world/robot_spec.h"
 
 namespace prec::world {
+
+namespace models {
+const char* hopperXml();  // hopper_xml.cpp
+}
 
 namespace {
 constexpr double kMinZ = 0.7;

@@ -1,8 +1,9 @@
-#include "world/models/models.h"
+// MJCF of the robot, written for this project from the body figures of the Gym/Gymnasium
+// model (docs/robots.md).
 
 namespace prec::world::models {
 
-// Hopper: torso (3 planar root DOF) -> thigh -> leg -> foot. Density 1000 gives FACTS.md's
+// Hopper: torso (3 planar root DOF) -> thigh -> leg -> foot. Density 1000 gives Gym's
 // masses: torso 3.665, thigh 4.058, leg 2.781, foot 5.316 (total 15.82).
 // Robot geoms collide with the floor only (contype 1, conaffinity 0).
 const char* hopperXml() {

@@ -1,12 +1,16 @@
-#include "world/models/models.h"
+// HalfCheetah's simulation: the MJCF, step and reset rules and the health predicate.
 #include "world/robot_spec.h"
 
 namespace prec::world {
 
+namespace models {
+const char* halfcheetahXml();  // halfcheetah_xml.cpp
+}
+
 RobotSpec halfcheetahSpec() {
   RobotSpec s;
   s.name = "halfcheetah";
-  s.xml = models::halfcheetahXml();
+  s.mjcf = models::halfcheetahXml();
   s.frame_skip = 5;
   s.obs_qpos_skip = 1;  // qvel is not clipped
   s.healthy_reward = 0;

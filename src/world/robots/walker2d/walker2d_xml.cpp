@@ -1,4 +1,5 @@
-#include "world/models/models.h"
+// MJCF of the robot, written for this project from the body figures of the Gym/Gymnasium
+// model (docs/robots.md).
 
 namespace prec::world::models {
 

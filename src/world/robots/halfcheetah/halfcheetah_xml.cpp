@@ -1,9 +1,10 @@
-#include "world/models/models.h"
+// MJCF of the robot, written for this project from the body figures of the Gym/Gymnasium
+// model (docs/robots.md).
 
 namespace prec::world::models {
 
 // HalfCheetah: a planar torso capsule (x -0.5..0.5, radius 0.046) with a head, a back and a
-// front leg of thigh, shin and foot. Joint stiffness, damping, ranges and gears are FACTS.md's
+// front leg of thigh, shin and foot. Joint stiffness, damping, ranges and gears are Gym's
 // table; the limb layout is ours (each leg reaches 0.65 below the hip, so the feet start just
 // above the floor). settotalmass rescales the densities to a total of 14.
 const char* halfcheetahXml() {

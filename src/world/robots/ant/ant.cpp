@@ -1,9 +1,13 @@
+// Ant's simulation: the MJCF, step and reset rules and the health predicate.
 #include <cmath>
 
-#include "world/models/models.h"
 #include "world/robot_spec.h"
 
 namespace prec::world {
+
+namespace models {
+const char* antXml();  // ant_xml.cpp
+}
 
 namespace {
 constexpr double kMinZ = 0.2;
@@ -16,7 +20,7 @@ constexpr double kMaxZ = 1.0;
 RobotSpec antSpec() {
   RobotSpec s;
   s.name = "ant";
-  s.xml = models::antXml();
+  s.mjcf = models::antXml();
   s.frame_skip = 5;
   s.obs_qpos_skip = 2;
   s.healthy_reward = 1.0;

@@ -1,7 +1,11 @@
-#include "world/models/models.h"
+// Walker2d's simulation: the MJCF, step and reset rules and the health predicate.
 #include "world/robot_spec.h"
 
 namespace prec::world {
+
+namespace models {
+const char* walker2dXml();  // walker2d_xml.cpp
+}
 
 namespace {
 constexpr double kMinZ = 0.8;
