@@ -2,9 +2,11 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <limits>
 
 #include "data/h5file.h"
 #include "data/pool_import.h"
@@ -188,6 +190,79 @@ TEST(PoolImport, BadFilesGiveClearErrors) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
   }
   std::remove(full.c_str());
+  std::remove(path.c_str());
+}
+
+// One non-finite value anywhere (NaN or infinity, in any float dataset) fails the import with
+// the dataset, the row and the column; nothing is written from such a file.
+void expectNonFiniteNamed(const std::string& path, const std::string& format,
+                          const std::string& where) {
+  try {
+    importPool(format, path);
+    ADD_FAILURE() << where << ": non-finite value accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(where), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("is not finite"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PoolImport, NonFiniteValuesNameDatasetRowAndColumn) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  const std::string path = tempPath("non_finite.h5");
+  const int n = 20;
+  // key -> {rows, cols, flat index to spoil, value}
+  struct Case {
+    const char* key;
+    int cols;
+    int at;
+    float value;
+    const char* where;
+  };
+  for (const Case& c :
+       {Case{"observations", 11, 7 * 11 + 4, nan, "'observations' row 7 column 4"},
+        Case{"actions", 3, 19 * 3 + 2, -inf, "'actions' row 19 column 2"},
+        Case{"rewards", 1, 5, inf, "'rewards' row 5 column 0"},
+        Case{"next_observations", 11, 0, nan, "'next_observations' row 0 column 0"}}) {
+    {
+      H5File h = H5File::create(path);
+      auto values = [&](const char* key, int cols) {
+        std::vector<float> v = ramp(n, cols, 0.01f);
+        if (std::string(key) == c.key) v[c.at] = c.value;
+        return v;
+      };
+      h.write("observations", values("observations", 11), {n, 11});
+      h.write("actions", values("actions", 3), {n, 3});
+      h.write("rewards", values("rewards", 1));
+      h.write("next_observations", values("next_observations", 11), {n, 11});
+      h.write("terminals", std::vector<std::uint8_t>(n, 0));
+    }
+    expectNonFiniteNamed(path, "d4rl", c.where);
+  }
+  {
+    H5File h = H5File::create(path);
+    h.write("observations", ramp(n, 11, 0.01f), {n, 11});
+    h.write("actions", ramp(n, 3, 0.01f), {n, 3});
+    h.write("rewards", std::vector<float>(n, 0));
+    h.write("terminals", std::vector<std::uint8_t>(n, 0));
+    std::vector<double> qpos(n * 6, 0.5);
+    qpos[3 * 6 + 1] = std::nan("");
+    h.write("infos/qpos", qpos, {n, 6});
+  }
+  expectNonFiniteNamed(path, "d4rl", "'infos/qpos' row 3 column 1");
+  {
+    H5File h = H5File::create(path);
+    const int t = 10;
+    std::vector<float> obs = ramp(t + 1, 11, 0.01f);
+    obs[t * 11 + 10] = nan;  // the last s': only in next_observations, still checked
+    h.write("episode_0/observations", obs, {std::size_t(t + 1), 11});
+    h.write("episode_0/actions", ramp(t, 3, 0.01f), {std::size_t(t), 3});
+    h.write("episode_0/rewards", std::vector<float>(t, 1));
+    h.write("episode_0/terminations", std::vector<std::uint8_t>(t, 0));
+    h.write("episode_0/truncations", std::vector<std::uint8_t>(t, 0));
+    h.setAttr("/", "dataset_id", "mujoco/hopper/expert-v0");
+  }
+  expectNonFiniteNamed(path, "minari", "'episode_0/observations' row 10 column 10");
   std::remove(path.c_str());
 }
 

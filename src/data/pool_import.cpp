@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <tuple>
 #include <utility>
 
@@ -50,11 +51,29 @@ std::string rootText(const H5File& h, const char* attr) {
   }
 }
 
+// A NaN or infinity read from a file would reach training unseen (only SPR's loss would
+// notice): every value is checked at import, and the error names the dataset, row and column.
+template <typename T>
+void requireFinite(const H5File& h, const std::string& key, const std::vector<T>& values,
+                   std::size_t cols) {
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (!std::isfinite(values[i]))
+      throw Error(msg(h.path(), ": key '", key, "' row ", i / cols, " column ", i % cols,
+                      ": value ", values[i], " is not finite"));
+}
+
 Array<float> readMatrix(const H5File& h, const std::string& key, long long rows) {
   Array<float> a = h.read<float>(key, 2);
   if (rows >= 0 && static_cast<long long>(a.rows()) != rows)
     throw Error(msg(h.path(), ": key '", key, "' has ", a.rows(), " rows, expected ", rows));
+  requireFinite(h, key, a.values, a.cols());
   return a;
+}
+
+std::vector<float> readRewards(const H5File& h, const std::string& key, long long rows) {
+  std::vector<float> r = h.read1d<float>(key, rows);
+  requireFinite(h, key, r, 1);
+  return r;
 }
 
 void finish(Pool& p, const ImportOptions& options, const std::string& path) {
@@ -101,7 +120,7 @@ Pool importD4rl(const std::string& path, const ImportOptions& options) {
   p.env = resolveEnv(options.env, p.obs_dim, p.act_dim, path);
   p.observations = std::move(obs.values);
   p.actions = std::move(act.values);
-  p.rewards = h.read1d<float>("rewards", n);
+  p.rewards = readRewards(h, "rewards", n);
   p.terminals = h.read1d<std::uint8_t>("terminals", n);
   // D4RL v0 files have no timeouts: every episode then ends on a terminal or the data end.
   p.timeouts = h.exists("timeouts") ? h.read1d<std::uint8_t>("timeouts", n)
@@ -127,6 +146,7 @@ Pool importD4rl(const std::string& path, const ImportOptions& options) {
     Array<double> a = h.read<double>(key, 2);
     if (static_cast<long long>(a.rows()) != n)
       throw Error(msg(path, ": key '", key, "' has ", a.rows(), " rows, expected ", n));
+    requireFinite(h, key, a.values, a.cols());
     *cols = static_cast<int>(a.cols());
     *out = std::move(a.values);
   }
@@ -167,7 +187,7 @@ Pool importMinari(const std::string& path, const ImportOptions& options) {
       throw Error(msg(path, ": episode '", g, "' has dims ", obs.cols(), "/", act.cols(),
                       ", earlier episodes ", p.obs_dim, "/", p.act_dim));
     }
-    auto rewards = h.read1d<float>(g + "/rewards", t);
+    auto rewards = readRewards(h, g + "/rewards", t);
     auto term = h.read1d<std::uint8_t>(g + "/terminations", t);
     auto trunc = h.read1d<std::uint8_t>(g + "/truncations", t);
     // Our episode index delimits episodes; a flag at the end keeps D4RL-style readers right.
