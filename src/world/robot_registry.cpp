@@ -1,9 +1,9 @@
 #include "world/robot_registry.h"
 
-#include <map>
 #include <mutex>
 #include <utility>
 
+#include "robots/named_registry.h"
 #include "util/error.h"
 
 namespace prec::world {
@@ -15,48 +15,39 @@ namespace prec::world {
 
 namespace {
 
-void add(std::map<std::string, RobotSpec>& specs, RobotSpec spec) {
+void add(robots::NamedRegistry<RobotSpec>& specs, RobotSpec spec) {
   robots::robotInfo(spec.name);  // the MuJoCo-free half must exist under the same name
-  if (specs.count(spec.name))
-    throw Error(msg("robot '", spec.name, "': simulation spec registered twice"));
   const std::string name = spec.name;
-  specs.emplace(name, std::move(spec));
+  if (!specs.add(name, std::move(spec)))
+    throw Error(msg("robot '", name, "': simulation spec registered twice"));
 }
 
-struct Registry {
-  Registry() {
+robots::NamedRegistry<RobotSpec>& registry() {
+  static robots::NamedRegistry<RobotSpec> specs;
+  static std::once_flag built_in;
+  std::call_once(built_in, [] {
 #define PREC_ROBOT(name) add(specs, name##Spec());
 #include "robot_list.inc"
 #undef PREC_ROBOT
-  }
-  std::mutex mutex;
-  std::map<std::string, RobotSpec> specs;  // nodes are stable: robotSpec hands out references
-};
-
-Registry& registry() {
-  static Registry r;
-  return r;
+  });
+  return specs;
 }
 
 }  // namespace
 
 const RobotSpec& robotSpec(const std::string& name) {
-  Registry& r = registry();
-  std::lock_guard<std::mutex> lock(r.mutex);
-  const auto it = r.specs.find(name);
-  if (it == r.specs.end()) throw robots::unknownRobot(name);
-  return it->second;
+  const RobotSpec* spec = registry().find(name);
+  if (!spec) throw robots::unknownRobot(name);
+  return *spec;
 }
 
 void registerRobot(robots::RobotInfo info, RobotSpec spec) {
   if (info.name != spec.name)
     throw Error(msg("robot '", info.name, "': simulation spec is named '", spec.name, "'"));
-  Registry& r = registry();
-  std::lock_guard<std::mutex> lock(r.mutex);
-  if (r.specs.count(spec.name))
+  if (registry().find(spec.name))
     throw Error(msg("robot '", spec.name, "': simulation spec registered twice"));
   robots::registerRobotInfo(std::move(info));
-  add(r.specs, std::move(spec));
+  add(registry(), std::move(spec));
 }
 
 }  // namespace prec::world
