@@ -94,6 +94,10 @@ function(prec_module_link mod)
   endif()
 endfunction()
 prec_module_link(nn ${OPENBLAS_LIB})
+# AdamW's update loop vectorises only without errno on sqrt (its argument is never negative):
+# 3x faster; results move by ~1 ulp against the scalar loop (the compiler fuses the
+# multiply-adds differently), then are again reproducible bit for bit.
+set_source_files_properties(nn/adamw.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 prec_module_link(data ${HDF5_C_LIBRARIES} ${SQLITE3_LIB})
 prec_module_link(world ${MUJOCO_LIB})
 target_include_directories(prec_core_robots PRIVATE ${PREC_ROBOT_LIST_DIR})
