@@ -245,6 +245,24 @@ TEST_F(Gate, ReportShowsEveryCheckUsersAndWelfare) {
   EXPECT_THROW(writeValidationReport("/nonexistent-dir/report.md", tinyGate(), r), Error);
 }
 
+TEST(PoolTransitionsFrom, ColumnsAreThePoolsRows) {
+  data::Pool pool;
+  pool.env = "hopper";
+  pool.obs_dim = 2;
+  pool.act_dim = 1;
+  pool.observations = {1, 2, 3, 4, 5, 6};
+  pool.actions = {-1, 0, 1};
+  pool.rewards = {0, 0, 0};
+  const PoolTransitions t = poolTransitions(pool);
+  ASSERT_EQ(t.states.rows(), 2);
+  ASSERT_EQ(t.states.cols(), 3);
+  EXPECT_EQ(t.states(0, 1), 3.0f);
+  EXPECT_EQ(t.states(1, 2), 6.0f);
+  EXPECT_EQ(t.actions(0, 2), 1.0f);
+  pool.actions.pop_back();
+  EXPECT_THROW(poolTransitions(pool), Error);
+}
+
 TEST(GateConfig, ReadsEveryKeyAndNamesBadOnes) {
   const std::string ok =
       "gate:\n  rollout_episodes: 20\n  rollout_max_steps: 1000\n  rollout_seed: 7\n"

@@ -149,6 +149,21 @@ GateConfig gateConfigFrom(const ConfigSection& section) {
   return c;
 }
 
+PoolTransitions poolTransitions(const data::Pool& pool) {
+  const std::size_t n = pool.size();
+  if (pool.obs_dim < 1 || pool.observations.size() != n * pool.obs_dim)
+    throw Error(msg("pool: observations has ", pool.observations.size(), " values for ", n,
+                    " transitions of obs_dim ", pool.obs_dim));
+  if (pool.act_dim < 1 || pool.actions.size() != n * pool.act_dim)
+    throw Error(msg("pool: actions has ", pool.actions.size(), " values for ", n,
+                    " transitions of act_dim ", pool.act_dim));
+  const Eigen::Index cols = static_cast<Eigen::Index>(n);
+  PoolTransitions out;
+  out.states = Eigen::Map<const Eigen::MatrixXf>(pool.observations.data(), pool.obs_dim, cols);
+  out.actions = Eigen::Map<const Eigen::MatrixXf>(pool.actions.data(), pool.act_dim, cols);
+  return out;
+}
+
 ValidationCheck checkActionsFinite(const Eigen::MatrixXf& actions) {
   long bad = 0;
   Eigen::Index first_col = -1, first_row = -1;

@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include "data/pool.h"
 #include "deploy/manifest.h"
 #include "learning/heldout.h"
 #include "util/config.h"
@@ -59,6 +60,10 @@ struct PoolTransitions {
   Eigen::MatrixXf states;   // obs_dim x n
   Eigen::MatrixXf actions;  // act_dim x n
 };
+
+// Every transition of a pool (its row-major N x dim arrays are dim x N column-major).
+// Throws prec::Error naming the field when the arrays do not match the pool's dims.
+PoolTransitions poolTransitions(const data::Pool& pool);
 
 struct GateCluster {
   int index = 0;

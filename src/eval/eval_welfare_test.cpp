@@ -102,6 +102,26 @@ TEST(ExpectedDescriptors, BadInputNamesTheField) {
   EXPECT_THROW(expectedDescriptors({wrong}, 50, zeroCentred()), Error);
 }
 
+TEST(ExpectedDescriptors, OfAControllerInTheSim) {
+  // Standing still, the hopper falls after roughly 130 steps: each episode fills
+  // floor(length / 10) of its 100 ten-step slots and scores 0 on the rest.
+  EvalConfig config;
+  config.rollout_episodes = 2;
+  config.segment_length = 10;
+  const world::ActionFn still_act = [](const float*, float* a) { a[0] = a[1] = a[2] = 0; };
+  const ExpectedDescriptors e = policyDescriptors("hopper", still_act, config, zeroCentred(), 3);
+  const auto rollouts = world::rolloutEpisodes("hopper", still_act, 2, 3);
+  ASSERT_TRUE(rollouts[0].terminated && rollouts[1].terminated);
+  EXPECT_EQ(e.slots, 200);
+  EXPECT_EQ(e.described, rollouts[0].length() / 10 + rollouts[1].length() / 10);
+  EXPECT_GT(e.described, 10);
+  EXPECT_LT(e.described, 100);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_GT(e.phi[c], 0.0);
+    EXPECT_LE(e.phi[c], double(e.described) / e.slots);  // each described phi is at most 1
+  }
+}
+
 TEST(Utilities, EachUserScoresThePolicyServingThem) {
   const std::vector<Eigen::Vector3d> phi = {{1.0, 0.0, 0.0}, {0.0, 0.5, 1.0}};
   Eigen::MatrixXd w(3, 3);

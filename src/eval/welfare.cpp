@@ -55,6 +55,13 @@ ExpectedDescriptors expectedDescriptors(const std::vector<world::RolloutEpisode>
   return out;
 }
 
+ExpectedDescriptors policyDescriptors(const std::string& env, const world::ActionFn& action_fn,
+                                      const EvalConfig& config,
+                                      const users::DescriptorConfig& params, std::uint64_t seed) {
+  return expectedDescriptors(world::rolloutEpisodes(env, action_fn, config.rollout_episodes, seed),
+                             config.segment_length, params);
+}
+
 Eigen::VectorXd userUtilities(const std::vector<Eigen::Vector3d>& policy_phi,
                               const std::vector<int>& policy_of_user, const Eigen::MatrixXd& w) {
   if (w.cols() != 3) throw Error(msg("utilities: w has ", w.cols(), " columns, expected 3"));

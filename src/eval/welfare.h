@@ -3,6 +3,8 @@
 // utility profile (docs/welfare.md). Ground truth (the users' true weights W) is read here, in
 // eval, never in learning or deploy. Nothing here is PREC-specific: one policy per cluster,
 // one per user or a single pooled policy all go through the same user -> policy map.
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -40,6 +42,12 @@ struct ExpectedDescriptors {
 // shorter than one segment, no rollouts, or state/action dims that do not fit the descriptors.
 ExpectedDescriptors expectedDescriptors(const std::vector<world::RolloutEpisode>& rollouts,
                                         int segment_length, const users::DescriptorConfig& params);
+
+// E[phi] of a controller: config.rollout_episodes seeded episodes (world::rolloutEpisodes, up
+// to the env's step limit) cut into config.segment_length segments as above.
+ExpectedDescriptors policyDescriptors(const std::string& env, const world::ActionFn& action_fn,
+                                      const EvalConfig& config,
+                                      const users::DescriptorConfig& params, std::uint64_t seed);
 
 // u_i = w_i . E[phi of the policy serving i]. `policy_phi` has one E[phi] per policy,
 // `policy_of_user[i]` indexes it, `w` is N x 3. Throws prec::Error naming the user for a
