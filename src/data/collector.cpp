@@ -1,6 +1,7 @@
 #include "data/collector.h"
 
 #include <chrono>
+#include <optional>
 
 #include "data/label_validation.h"
 #include "util/error.h"
@@ -16,6 +17,24 @@ void requireMeta(LabelStore& store, const std::string& key, const std::string& v
     throw Error(msg("label store ", store.path(), ": holds labels with ", key, " '", *found,
                     "', the segment pool has '", value, "'"));
   }
+}
+
+// A label's content: what its label_id stands for. The stamp is not part of it (a sender that
+// resends stamps the message anew).
+bool sameContent(const CollectedLabel& a, const CollectedLabel& b) {
+  if (a.user_id != b.user_id || a.value != b.value || a.has_segment != b.has_segment) return false;
+  if (!a.has_segment) return a.segment_id == b.segment_id;
+  const InlineSegment &x = a.segment, &y = b.segment;
+  return x.env == y.env && x.length == y.length && x.state_dim == y.state_dim &&
+         x.action_dim == y.action_dim && x.states == y.states && x.actions == y.actions &&
+         x.next_states == y.next_states;
+}
+
+std::string describeContent(const CollectedLabel& l) {
+  if (!l.has_segment)
+    return msg("user_id '", l.user_id, "', segment_id '", l.segment_id, "', value ", l.value);
+  return msg("user_id '", l.user_id, "', inline ", l.segment.env, " segment of length ",
+             l.segment.length, ", value ", l.value);
 }
 
 }  // namespace
@@ -56,10 +75,22 @@ std::vector<Ack> Collector::ingest(const std::vector<CollectedLabel>& labels) {
       const std::vector<bool> stored = store_.commit(valid);
       for (std::size_t j = 0; j < valid.size(); ++j) {
         Ack& ack = acks[valid_index[j]];
-        ack.status = stored[j] ? AckStatus::kStored : AckStatus::kDuplicate;
         if (stored[j]) {
+          ack.status = AckStatus::kStored;
           ++counts_.per_user[valid[j].user_id];
           ++counts_.stored_total;
+          continue;
+        }
+        // An idempotency key replayed with another body is refused, not acked as a duplicate.
+        const std::optional<CollectedLabel> kept = store_.find(valid[j].label_id);
+        if (kept && sameContent(*kept, valid[j])) {
+          ack.status = AckStatus::kDuplicate;
+        } else {
+          ack.status = AckStatus::kRejected;
+          ack.reason_code = kConflictReason;
+          ack.reason = msg("label_id '", valid[j].label_id, "': already stored with ",
+                           kept ? describeContent(*kept) : "another body", "; this one has ",
+                           describeContent(valid[j]));
         }
       }
       ++counts_.batches;

@@ -29,6 +29,9 @@ struct CollectorCounts {
 
 // Reason code of a label refused because the store failed (disk full, I/O error).
 inline constexpr const char* kStoreFailure = "store";
+// Reason code of a label whose label_id is stored with different content (user, segment or
+// value): refused, and resending it gets the same answer. An identical replay is a duplicate.
+inline constexpr const char* kConflictReason = "label_id";
 
 class Collector {
  public:
@@ -38,7 +41,8 @@ class Collector {
 
   // One ack per label, same order. Acks are returned only after the commit is durable; if the
   // commit fails, every label that would have been stored is acked rejected ("store") and
-  // nothing already stored is touched.
+  // nothing already stored is touched. A stored label_id comes back as a duplicate when the
+  // content is the same, else rejected ("label_id") with both contents in the reason.
   std::vector<Ack> ingest(const std::vector<CollectedLabel>& labels);
 
   CollectorCounts counts() const;

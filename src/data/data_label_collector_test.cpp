@@ -106,5 +106,53 @@ TEST(Collector, RefusesAStoreOfAnotherEnv) {
   }
 }
 
+// An idempotency key replayed with another body is a conflict: rejected naming both contents,
+// the stored label untouched. The same body again (even stamped anew) is a duplicate.
+TEST(Collector, ReplayWithOtherContentIsRejectedNamingBothValues) {
+  ScratchDir dir;
+  Collector c(dir.file("labels.db"), tinyRegistry());
+  ASSERT_EQ(c.ingest({validLabel("a", "u1", "3", 1.0f)})[0].status, AckStatus::kStored);
+
+  CollectedLabel again = validLabel("a", "u1", "3", 1.0f);
+  again.stamp = 99.0;  // a resend is stamped anew: still the same label
+  EXPECT_EQ(c.ingest({again})[0].status, AckStatus::kDuplicate);
+
+  const Ack other_value = c.ingest({validLabel("a", "u1", "3", 0.0f)})[0];
+  EXPECT_EQ(other_value.status, AckStatus::kRejected);
+  EXPECT_EQ(other_value.reason_code, kConflictReason);
+  EXPECT_NE(other_value.reason.find("label_id 'a'"), std::string::npos) << other_value.reason;
+  EXPECT_NE(other_value.reason.find("stored with user_id 'u1', segment_id '3', value 1"),
+            std::string::npos)
+      << other_value.reason;
+  EXPECT_NE(other_value.reason.find("this one has user_id 'u1', segment_id '3', value 0"),
+            std::string::npos)
+      << other_value.reason;
+  EXPECT_EQ(c.ingest({validLabel("a", "u2", "3", 1.0f)})[0].status, AckStatus::kRejected);
+  EXPECT_EQ(c.ingest({validLabel("a", "u1", "4", 1.0f)})[0].status, AckStatus::kRejected);
+
+  // Within one batch: the first is stored, a second body under the same id is refused.
+  const auto batch = c.ingest({validLabel("z", "u1", "3", 1.0f), validLabel("z", "u1", "3", 0.5f),
+                               validLabel("z", "u1", "3", 1.0f)});
+  EXPECT_EQ(batch[0].status, AckStatus::kStored);
+  EXPECT_EQ(batch[1].status, AckStatus::kRejected);
+  EXPECT_EQ(batch[2].status, AckStatus::kDuplicate);
+
+  // Inline segments: other states under the same id conflict too.
+  CollectedLabel inl = validLabel("s", "u1");
+  inl.has_segment = true;
+  inl.segment = testing::hopperSegment();
+  ASSERT_EQ(c.ingest({inl})[0].status, AckStatus::kStored);
+  EXPECT_EQ(c.ingest({inl})[0].status, AckStatus::kDuplicate);
+  inl.segment.states[0] += 1.0f;
+  EXPECT_EQ(c.ingest({inl})[0].status, AckStatus::kRejected);
+
+  EXPECT_EQ(c.store().find("a")->value, 1.0f);
+  EXPECT_EQ(c.store().count(), 3u);
+  const CollectorCounts n = c.counts();
+  EXPECT_EQ(n.stored_total, 3u);
+  EXPECT_EQ(n.duplicates_total, 3u);
+  EXPECT_EQ(n.rejects_by_reason.at(kConflictReason), 5u);
+}
+
 }  // namespace
 }  // namespace prec::data

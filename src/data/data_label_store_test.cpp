@@ -32,6 +32,12 @@ TEST(LabelStore, StoresAndReopens) {
   EXPECT_EQ(store.count(), 2u);
   EXPECT_TRUE(store.contains("a"));
   EXPECT_FALSE(store.contains("c"));
+  const auto b = store.find("b");
+  ASSERT_TRUE(b.has_value());
+  EXPECT_EQ(b->user_id, "u2");
+  EXPECT_EQ(b->segment_id, "0");
+  EXPECT_EQ(b->value, 0.5f);
+  EXPECT_FALSE(store.find("c").has_value());
   std::vector<CollectedLabel> all;
   store.forEach([&](const CollectedLabel& l) { all.push_back(l); });
   ASSERT_EQ(all.size(), 2u);

@@ -45,6 +45,9 @@ constexpr const char* kInsert =
 constexpr const char* kSelectAll =
     "SELECT label_id, user_id, segment_id, value, stamp, seg_env, seg_length, seg_state_dim, "
     "seg_action_dim, seg_states, seg_actions, seg_next_states FROM labels ORDER BY seq";
+constexpr const char* kSelectOne =
+    "SELECT label_id, user_id, segment_id, value, stamp, seg_env, seg_length, seg_state_dim, "
+    "seg_action_dim, seg_states, seg_actions, seg_next_states FROM labels WHERE label_id = ?1";
 
 // A prepared statement that finalizes itself.
 class Stmt {
@@ -211,30 +214,45 @@ std::vector<std::pair<std::string, std::uint64_t>> LabelStore::countsByUser() co
   return out;
 }
 
+namespace {
+// One row of kSelectAll / kSelectOne.
+CollectedLabel labelFromRow(sqlite3_stmt* row) {
+  CollectedLabel l;
+  l.label_id = columnText(row, 0);
+  l.user_id = columnText(row, 1);
+  l.segment_id = columnText(row, 2);
+  l.value = static_cast<float>(sqlite3_column_double(row, 3));
+  l.stamp = sqlite3_column_double(row, 4);
+  l.has_segment = sqlite3_column_type(row, 5) != SQLITE_NULL;
+  if (l.has_segment) {
+    l.segment.env = columnText(row, 5);
+    l.segment.length = static_cast<std::uint32_t>(sqlite3_column_int64(row, 6));
+    l.segment.state_dim = static_cast<std::uint32_t>(sqlite3_column_int64(row, 7));
+    l.segment.action_dim = static_cast<std::uint32_t>(sqlite3_column_int64(row, 8));
+    l.segment.states = columnFloats(row, 9);
+    l.segment.actions = columnFloats(row, 10);
+    l.segment.next_states = columnFloats(row, 11);
+  }
+  return l;
+}
+}  // namespace
+
 void LabelStore::forEach(const std::function<void(const CollectedLabel&)>& fn) const {
   std::lock_guard<std::mutex> lock(mutex_);
   Stmt s(db_, path_, kSelectAll);
   int rc;
-  while ((rc = sqlite3_step(s.get())) == SQLITE_ROW) {
-    CollectedLabel l;
-    l.label_id = columnText(s.get(), 0);
-    l.user_id = columnText(s.get(), 1);
-    l.segment_id = columnText(s.get(), 2);
-    l.value = static_cast<float>(sqlite3_column_double(s.get(), 3));
-    l.stamp = sqlite3_column_double(s.get(), 4);
-    l.has_segment = sqlite3_column_type(s.get(), 5) != SQLITE_NULL;
-    if (l.has_segment) {
-      l.segment.env = columnText(s.get(), 5);
-      l.segment.length = static_cast<std::uint32_t>(sqlite3_column_int64(s.get(), 6));
-      l.segment.state_dim = static_cast<std::uint32_t>(sqlite3_column_int64(s.get(), 7));
-      l.segment.action_dim = static_cast<std::uint32_t>(sqlite3_column_int64(s.get(), 8));
-      l.segment.states = columnFloats(s.get(), 9);
-      l.segment.actions = columnFloats(s.get(), 10);
-      l.segment.next_states = columnFloats(s.get(), 11);
-    }
-    fn(l);
-  }
+  while ((rc = sqlite3_step(s.get())) == SQLITE_ROW) fn(labelFromRow(s.get()));
   if (rc != SQLITE_DONE) fail("cannot read labels");
+}
+
+std::optional<CollectedLabel> LabelStore::find(const std::string& label_id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Stmt s(db_, path_, kSelectOne);
+  sqlite3_bind_text(s.get(), 1, label_id.data(), static_cast<int>(label_id.size()), SQLITE_STATIC);
+  const int rc = sqlite3_step(s.get());
+  if (rc == SQLITE_ROW) return labelFromRow(s.get());
+  if (rc != SQLITE_DONE) fail(msg("cannot look up label '", label_id, "'"));
+  return std::nullopt;
 }
 
 std::optional<std::string> LabelStore::meta(const std::string& key) const {

@@ -1,8 +1,9 @@
 #pragma once
 // The collector's durable label store: one SQLite file in WAL mode with synchronous=FULL, so a
 // commit that returned survives a crash or power loss. Idempotent by label_id (a second label
-// with a stored id is reported as a duplicate and not written) and append-only: triggers refuse
-// UPDATE and DELETE on stored labels, so nothing stored is ever lost.
+// with a stored id is not written; find() gives the stored one, so the caller can tell an
+// identical replay from a conflicting one) and append-only: triggers refuse UPDATE and DELETE
+// on stored labels, so nothing stored is ever lost.
 #include <cstdint>
 #include <functional>
 #include <mutex>
@@ -34,6 +35,8 @@ class LabelStore {
   std::vector<bool> commit(const std::vector<CollectedLabel>& labels);
 
   bool contains(const std::string& label_id) const;
+  // The stored label with this id, if any.
+  std::optional<CollectedLabel> find(const std::string& label_id) const;
   std::uint64_t count() const;
   // (user_id, stored labels), sorted by user_id.
   std::vector<std::pair<std::string, std::uint64_t>> countsByUser() const;
