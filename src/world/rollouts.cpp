@@ -1,5 +1,6 @@
 #include "world/rollouts.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
