@@ -7,6 +7,7 @@ spr:
   dropout: 0.1            # encoder dropout
   lr: 3.0e-4              # AdamW learning rate
   weight_decay: 1.0e-4    # AdamW decoupled weight decay
+  predictor_hidden: 256   # ours: the seed does not give the predictor's width (z -> 256 -> obs)
   batch: 1024
   epochs: 20
   seed: 0
@@ -49,10 +50,7 @@ iql:
   reward_scaling: return_range  # 1000 / (max - min episode return), the IQL reference's locomotion rule | standardize | none
   log_std_min: -5.0       # clamp of the actor's log std (docs/iql.md)
   log_std_max: 2.0
-data:
-  segment_length: 50
-  mix: [1, 2, 2]          # random : medium : expert episodes in the pool
-  transitions: 100000
+data:                     # scripted users of the clustering experiment (pools: config/pools.yaml)
   users: 30
   labels_per_user: 50     # clustering; welfare uses 50 (hopper, walker2d) or 100 (halfcheetah, ant)
   eta: 0.5                # label threshold on w . phi

@@ -7,8 +7,18 @@
 # walker2d, 0.05 for halfcheetah and ant); substeps/euler set the coarser planning model.
 # prior (optional, per tier): a linear policy (data/priors/, made by `prec prior train`, see
 # config/priors.yaml) that every rollout runs in closed loop; the knots are then a residual on
-# top of it, multiplied by residual_decay each env step (default 1). Without a prior the knots
-# are the controls.
+# top of it, multiplied by planner.residual_decay (required with a prior, 1 = no decay) each
+# env step. Without a prior the knots are the controls. A relative prior path is under the
+# project directory: the parent of this file's folder (the checkout, or share/prec when
+# installed). weights.max_height and weights.progress are optional (absent = 0 = off).
+
+# Defaults of `prec pool generate` (each has a flag of the same name, with - for _).
+generate:
+  transitions: 100000
+  mix: [1, 2, 2]          # random : medium : expert transitions
+  segment_length: 50      # steps per labelled segment
+  threads: 2              # planner threads (the pool does not depend on it)
+  gzip: 4                 # HDF5 deflate level
 hopper:
   weights: {vel: 1.0, lateral: 0.0, height: 5.0, upright: 10.0, ctrl: 0.01, smooth: 0.02, fall_penalty: 100.0, max_tilt: 0.0}
   target_height: 1.1

@@ -2,4 +2,3 @@
 base: paper.yaml
 spr: {epochs: 5}
 iql: {steps: 5000}
-data: {transitions: 20000}

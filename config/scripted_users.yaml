@@ -10,7 +10,7 @@ labels_per_user: 50      # M (distinct segments per user)
 noise: 0                 # 0 | 1 | 2 (paper.yaml noise: levels)
 seed: 0
 eta: 0.5                 # label threshold
-config_dir: ""           # folder with descriptors.yaml, users.yaml, paper.yaml ("" = source config/)
+config_dir: ""           # folder with descriptors.yaml, users.yaml, paper.yaml (required; the launch files pass config/)
 # ... or replay a label file made by `prec users sample` (takes precedence when set).
 labels_file: ""
 

@@ -18,6 +18,7 @@
   </include>
   <node pkg="prec_sim" type="scripted_users_node" name="scripted_users" output="screen">
     <rosparam command="load" file="$(dirname)/../config/scripted_users.yaml"/>
+    <param name="config_dir" value="$(dirname)/../config"/>
     <param name="pool" value="$(arg pool)"/>
     <param name="dist" value="$(arg dist)"/>
     <param name="users" value="$(arg users)"/>

@@ -10,11 +10,18 @@ prec_add_nodes_and_rostests(prec_core)
 file(GLOB PREC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(prec ${PREC_CLI_SOURCES})
 target_link_libraries(prec prec_core)
+# The installed config/ and data/ (src/CMakeLists.txt) are the last place `prec` looks.
+target_compile_definitions(prec PRIVATE PREC_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}")
 prec_set_flags(prec)
+install(TARGETS prec RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Flag parsing has its own gtest (cli/flags.cpp is linked alone, without the commands).
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(prec_cli_flags_test test/cli_flags_test.cpp cli/flags.cpp TIMEOUT 60)
   target_link_libraries(prec_cli_flags_test prec_core gtest_main)
+  # It also runs the built `prec` on every subcommand with a mistyped flag.
+  add_dependencies(prec_cli_flags_test prec)
+  target_compile_definitions(prec_cli_flags_test PRIVATE PREC_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}"
+                             PREC_CLI="$<TARGET_FILE:prec>")
   prec_set_flags(prec_cli_flags_test)
 endif()

@@ -104,8 +104,21 @@ target_include_directories(prec_core_robots PRIVATE ${PREC_ROBOT_LIST_DIR})
 target_include_directories(prec_core_world PRIVATE ${PREC_ROBOT_LIST_DIR})
 prec_module_link(deploy ${SODIUM_LIB} nlohmann_json::nlohmann_json)
 # OpenBLAS sits under util because EIGEN_USE_BLAS is set for every target (prec_flags.cmake).
-prec_module_link(util yaml-cpp ${OPENBLAS_LIB})
-target_compile_definitions(prec_core_util PUBLIC PREC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/..")
+prec_module_link(util yaml-cpp ${OPENBLAS_LIB} nlohmann_json::nlohmann_json)
+# The code version is stamped at build time (data::codeVersion), refreshed on every build.
+set(PREC_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_target(prec_code_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/..
+          -DOUT=${PREC_GENERATED_DIR}/prec_code_version.h -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/code_version.cmake
+  BYPRODUCTS ${PREC_GENERATED_DIR}/prec_code_version.h)
+add_dependencies(prec_core_data prec_code_version)
+target_include_directories(prec_core_data PRIVATE ${PREC_GENERATED_DIR})
+# The core reads no file by a compiled-in path; an installed `prec` finds config/ and data/
+# under share/prec (docs/conventions.md). Only tests and benchmarks get the source tree
+# (PREC_TEST_ROOT) to find config/ and test/fixtures/.
+set(PREC_TEST_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/..")
+install(DIRECTORY ${PREC_TEST_ROOT}/config/ DESTINATION share/prec/config)
+install(DIRECTORY ${PREC_TEST_ROOT}/data/priors ${PREC_TEST_ROOT}/data/pools DESTINATION share/prec/data)
 
 add_library(prec_core INTERFACE)
 target_link_libraries(prec_core INTERFACE ${PREC_MODULE_LIBS})
@@ -117,12 +130,17 @@ if(CATKIN_ENABLE_TESTING)
       get_filename_component(name ${src} NAME_WE)
       catkin_add_gtest(${name} ${src} TIMEOUT 600)
       target_link_libraries(${name} prec_core_${mod} gtest_main)
+      target_compile_definitions(${name} PRIVATE PREC_TEST_ROOT="${PREC_TEST_ROOT}")
       prec_set_flags(${name})
     endforeach()
   endforeach()
   # The toy robot's test also describes its rollouts (a test-only edge, world to users).
   if(TARGET world_toy_robot_test)
     target_link_libraries(world_toy_robot_test prec_core_users)
+  endif()
+  # Every config file through every module's loaders: links them all.
+  if(TARGET config_keys_test)
+    target_link_libraries(config_keys_test prec_core)
   endif()
 endif()
 
@@ -133,6 +151,7 @@ if(benchmark_FOUND)
     add_executable(${name} ${src})
     string(REGEX REPLACE "^.*/src/([a-z]+)/.*$" "\\1" bench_mod ${src})
     target_link_libraries(${name} prec_core_${bench_mod} benchmark::benchmark)
+    target_compile_definitions(${name} PRIVATE PREC_TEST_ROOT="${PREC_TEST_ROOT}")
     prec_set_flags(${name})
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/prec_core)
   endforeach()

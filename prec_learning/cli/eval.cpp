@@ -18,8 +18,13 @@ namespace {
 
 const char* kUsage =
     "usage: prec eval clustering [--envs all|hopper,...] [--dists all|three_groups,...]\n"
-    "          [--k 2,3,5] [--seeds 0,1,2] [--methods all|PREC,...] [--config config/paper.yaml]\n"
-    "          [--pools data/pools/{env}.h5] [--noise 0] [--out results/clustering]\n"
+    "          [--k 2,3,5] [--seeds 0,1,2] [--methods all|PREC,...] [--config FILE]\n"
+    "          [--config-dir DIR] [--pools PATTERN] [--noise 0] [--out results/clustering]\n"
+    "  --config      run config: spr, baselines, reward_heads, em, data and noise all come\n"
+    "                from it (default DIR/paper.yaml)\n"
+    "  --config-dir  descriptors.yaml and users.yaml (default ./config, then the installed\n"
+    "                share/prec/config)\n"
+    "  --pools       pool files, {env} replaced (default data/pools/{env}.h5 beside DIR)\n"
     "  finished runs (JSON under OUT/runs/) are read back, not redone\n";
 
 std::vector<std::string> split(const std::string& s) {
@@ -51,8 +56,10 @@ int runEval(const std::vector<std::string>& args) {
     std::fputs(kUsage, stderr);
     return 2;
   }
-  const Flags f(args, 2);
-  eval::ClusteringExperimentSpec spec;
+  const Flags f(
+      args, 2,
+      {"envs", "dists", "k", "seeds", "methods", "config", "config-dir", "pools", "noise", "out"});
+  eval::ClusteringExperimentConfig spec;
   const std::string envs = f.get("envs", "all");
   spec.envs = envs == "all" ? robots::robotNames() : split(envs);
   const std::string dists = f.get("dists", "all");
@@ -61,13 +68,15 @@ int runEval(const std::vector<std::string>& args) {
   spec.seeds = numbers<std::uint64_t>("seeds", f.get("seeds", "0,1,2"));
   const std::string methods = f.get("methods", "all");
   spec.methods = methods == "all" ? learning::clusteringMethodNames() : split(methods);
-  spec.config_path = f.get("config", std::string(PREC_SOURCE_DIR) + "/config/paper.yaml");
-  spec.config = loadMergedConfig(spec.config_path);
-  spec.pool_pattern = f.get("pools", std::string(PREC_SOURCE_DIR) + "/data/pools/{env}.h5");
+  const std::string dir = configDir(f);
+  spec.config = Config::load(configFile(f, "config", "paper.yaml"));
+  spec.descriptors = Config::load(dir + "/descriptors.yaml");
+  spec.users = Config::load(dir + "/users.yaml");
+  spec.pool_pattern = f.get("pools", projectDir(dir) + "/data/pools/{env}.h5");
   spec.out_dir = f.get("out", "results/clustering");
   spec.noise_level = static_cast<int>(f.getInt("noise", 0));
-  f.rejectUnknown();
-  for (const auto& m : spec.methods) learning::makeClusteringMethod(m, spec.config);  // names
+  const learning::ClusteringConfig methods_config = learning::clusteringConfigFrom(spec.config);
+  for (const auto& m : spec.methods) learning::makeClusteringMethod(m, methods_config);  // names
 
   const auto runs = eval::runClusteringExperiment(spec);
   const std::string t1 = eval::table1Markdown(runs, spec.methods, spec.ks);

@@ -1,10 +1,29 @@
 // Flag parsing shared by every `prec` subcommand (declared in command.h).
 #include <exception>
+#include <filesystem>
 
 #include "command.h"
 #include "util/error.h"
 
 namespace prec::cli {
+
+Flags::Flags(const std::vector<std::string>& args, std::size_t first, std::set<std::string> known)
+    : Flags(args, first) {
+  known_ = std::move(known);
+  for (const auto& [key, value] : values_)
+    if (!known_.count(key)) {
+      std::string list;
+      for (const std::string& k : known_) list += (list.empty() ? "--" : ", --") + k;
+      throw Error(msg("unknown flag --", key, " (value '", value, "'); this command takes ",
+                      list.empty() ? std::string("no flags") : list));
+    }
+}
+
+void Flags::ask(const std::string& key) const {
+  if (!known_.empty() && !known_.count(key))
+    throw Error(msg("flag --", key, " is read but not declared by this command"));
+  asked_.insert(key);
+}
 
 Flags::Flags(const std::vector<std::string>& args, std::size_t first) {
   for (std::size_t i = first; i < args.size(); ++i) {
@@ -26,18 +45,18 @@ Flags::Flags(const std::vector<std::string>& args, std::size_t first) {
 }
 
 bool Flags::has(const std::string& key) const {
-  asked_.insert(key);
+  ask(key);
   return values_.count(key) > 0;
 }
 
 std::string Flags::get(const std::string& key, const std::string& fallback) const {
-  asked_.insert(key);
+  ask(key);
   auto it = values_.find(key);
   return it == values_.end() ? fallback : it->second;
 }
 
 std::string Flags::require(const std::string& key) const {
-  asked_.insert(key);
+  ask(key);
   auto it = values_.find(key);
   if (it == values_.end()) throw Error(msg("missing required flag --", key));
   return it->second;
@@ -72,6 +91,30 @@ double Flags::getDouble(const std::string& key, double fallback) const {
 void Flags::rejectUnknown() const {
   for (const auto& [key, value] : values_)
     if (!asked_.count(key)) throw Error(msg("unknown flag --", key, " (value '", value, "')"));
+}
+
+std::string configDir(const Flags& f) {
+  if (f.has("config-dir")) {
+    const std::string dir = f.get("config-dir", "");
+    if (!std::filesystem::is_directory(dir))
+      throw Error(msg("flag --config-dir: '", dir, "' is not a directory"));
+    return dir;
+  }
+  if (std::filesystem::is_directory("config")) return "config";
+  const std::string installed = std::string(PREC_INSTALL_PREFIX) + "/share/prec/config";
+  if (std::filesystem::is_directory(installed)) return installed;
+  throw Error(
+      msg("no config folder: neither ./config nor ", installed, " exists; pass --config-dir DIR"));
+}
+
+std::string projectDir(const std::string& config_dir) {
+  const std::filesystem::path p = std::filesystem::absolute(config_dir).lexically_normal();
+  return (p.filename().empty() ? p.parent_path() : p).parent_path().string();
+}
+
+std::string configFile(const Flags& f, const std::string& flag, const std::string& name) {
+  if (f.has(flag)) return f.get(flag, "");
+  return configDir(f) + "/" + name;
 }
 
 }  // namespace prec::cli

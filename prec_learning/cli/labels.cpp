@@ -46,9 +46,8 @@ int runLabels(const std::vector<std::string>& args) {
     return 2;
   }
   const std::string sub = args[1];
-  Flags f(args, 2);
-  if (sub == "export") return exportCommand(f);
-  if (sub == "stats") return statsCommand(f);
+  if (sub == "export") return exportCommand(Flags(args, 2, {"db", "format", "out"}));
+  if (sub == "stats") return statsCommand(Flags(args, 2, {"db"}));
   std::fprintf(stderr, "prec labels: unknown subcommand '%s'\n%s", sub.c_str(), kUsage);
   return 2;
 }

@@ -16,6 +16,7 @@
 #include "robots/robot_info.h"
 #include "users/descriptors.h"
 #include "users/spread.h"
+#include "util/config.h"
 #include "util/error.h"
 #include "util/progress.h"
 #include "world/pool_generate.h"
@@ -24,35 +25,42 @@ namespace prec::cli {
 namespace {
 
 const char* kUsage =
-    "usage: prec pool generate --env E --transitions N --out FILE [--mix 1:2:2] [--seed 0]\n"
-    "                          [--threads 2] [--segment-length 50] [--config config/pools.yaml]\n"
-    "                          [--gzip 4] [--infos] [--quiet]\n"
+    "usage: prec pool generate --env E --out FILE [--transitions N] [--mix R:M:E] [--seed 0]\n"
+    "                          [--threads N] [--segment-length N] [--gzip N] [--infos]\n"
+    "                          [--config FILE] [--config-dir DIR] [--quiet]\n"
     "       prec pool import --format d4rl|minari FILE --out FILE [--env E]\n"
-    "                          [--tier random|medium|expert|unknown] [--segment-length 50]\n"
-    "       prec pool describe FILE [--no-spread]\n"
+    "                          [--tier random|medium|expert|unknown] [--segment-length N]\n"
+    "                          [--config FILE] [--config-dir DIR]\n"
+    "       prec pool describe FILE [--no-spread] [--config-dir DIR]\n"
     "       prec pool probe --env E [--tier expert] [--episodes 1] [--steps 1000] [--seed 0]\n"
-    "                          [--threads 2] [--config config/pools.yaml]\n";
+    "                          [--threads N] [--config FILE] [--config-dir DIR]\n"
+    "  --config: the generators (default DIR/pools.yaml, DIR = ./config or the installed\n"
+    "  share/prec/config); its generate: section holds the defaults of transitions, mix,\n"
+    "  segment-length, threads and gzip\n";
 
 int generate(const Flags& f) {
-  world::GenerateOptions o;
+  world::GenerateRequest o;
   o.env = f.require("env");
-  const long long n = f.getInt("transitions", 100000);
+  const std::string out = f.require("out");
+  o.config_path = configFile(f, "config", "pools.yaml");
+  const world::GenerateConfig defaults =
+      world::generateConfigFrom(Config::load(o.config_path).section("generate"));
+  const long long n = f.getInt("transitions", static_cast<long long>(defaults.transitions));
   if (n <= 0) throw Error(msg("flag --transitions: value ", n, " is not positive"));
   o.transitions = static_cast<std::size_t>(n);
-  o.mix = world::parseMix(f.get("mix", "1:2:2"));
+  o.mix = f.has("mix") ? world::parseMix(f.get("mix", "")) : defaults.mix;
   o.seed = static_cast<std::uint64_t>(f.getInt("seed", 0));
-  o.threads = static_cast<int>(f.getInt("threads", 2));
-  o.segment_length = static_cast<int>(f.getInt("segment-length", 50));
-  o.config_path = f.get("config", "");
+  o.threads = static_cast<int>(f.getInt("threads", defaults.threads));
+  o.segment_length = static_cast<int>(f.getInt("segment-length", defaults.segment_length));
   o.infos = f.has("infos");
-  const std::string out = f.require("out");
+  const int gzip = static_cast<int>(f.getInt("gzip", defaults.gzip));
   const auto start = std::chrono::steady_clock::now();
   ProgressBar bar(msg("pool ", o.env), o.transitions, !f.has("quiet"));
   data::Pool pool = world::generatePool(o, [&](std::size_t done) { bar.set(done); });
   bar.finish();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  data::savePool(pool, out, static_cast<int>(f.getInt("gzip", 4)));
+  data::savePool(pool, out, gzip);
   std::printf("wrote %s: %zu transitions, %zu episodes, %zu segments in %.1f s (%.1f min/100k)\n",
               out.c_str(), pool.size(), pool.episodes.size(), pool.segment_starts.size(), seconds,
               seconds / 60.0 * 1e5 / static_cast<double>(pool.size()));
@@ -65,7 +73,9 @@ int import(const Flags& f) {
   data::ImportOptions o;
   o.env = f.get("env", "");
   o.tier = data::parseTier(f.get("tier", "unknown"));
-  o.segment_length = static_cast<int>(f.getInt("segment-length", 50));
+  const world::GenerateConfig defaults = world::generateConfigFrom(
+      Config::load(configFile(f, "config", "pools.yaml")).section("generate"));
+  o.segment_length = static_cast<int>(f.getInt("segment-length", defaults.segment_length));
   data::Pool pool = data::importPool(f.require("format"), f.positional()[0], o);
   const std::string out = f.require("out");
   data::savePool(pool, out);
@@ -110,8 +120,10 @@ int describe(const Flags& f) {
       "(returns of episodes cut at the tier's budget are partial; d4rl = normalised "
       "score of the mean return)\n");
   if (f.has("no-spread")) return 0;
-  users::DescriptorParams params =
-      users::loadDescriptorParams(users::defaultDescriptorConfig(), pool.env);
+  const users::DescriptorConfig params = users::descriptorConfig(
+      users::descriptorsConfigFrom(
+          Config::load(configDir(f) + "/descriptors.yaml").section("descriptors")),
+      pool.env);
   users::SpreadStats spread = users::describeSpread(pool, params);
   std::printf("%s", users::formatSpread(spread).c_str());
   return 0;  // the verdict is printed; a failing spread is a finding, not a usage error
@@ -126,9 +138,13 @@ int probe(const Flags& f) {
   if (episodes <= 0 || steps <= 0)
     throw Error(msg("flags --episodes ", episodes, " / --steps ", steps, ": must be positive"));
   const auto seed = static_cast<std::uint64_t>(f.getInt("seed", 0));
+  const std::string config = configFile(f, "config", "pools.yaml");
+  const world::GenerateConfig defaults =
+      world::generateConfigFrom(Config::load(config).section("generate"));
+  const int threads = static_cast<int>(f.getInt("threads", defaults.threads));
   std::unique_ptr<world::Env> env = world::makeEnv(env_name);
-  std::unique_ptr<world::Behaviour> behaviour = world::makeTierBehaviour(
-      *env, f.get("config", ""), static_cast<int>(tier), static_cast<int>(f.getInt("threads", 2)));
+  std::unique_ptr<world::Behaviour> behaviour =
+      world::makeTierBehaviour(*env, config, static_cast<int>(tier), threads);
   double sum = 0;
   for (long long k = 0; k < episodes; ++k) {
     const std::clock_t cpu0 = std::clock();
@@ -158,11 +174,17 @@ int runPool(const std::vector<std::string>& args) {
     return 2;
   }
   const std::string sub = args[1];
-  Flags f(args, 2);
-  if (sub == "generate") return generate(f);
-  if (sub == "import") return import(f);
-  if (sub == "describe") return describe(f);
-  if (sub == "probe") return probe(f);
+  if (sub == "generate")
+    return generate(Flags(args, 2,
+                          {"env", "out", "transitions", "mix", "seed", "threads", "segment-length",
+                           "gzip", "infos", "config", "config-dir", "quiet"}));
+  if (sub == "import")
+    return import(
+        Flags(args, 2, {"format", "out", "env", "tier", "segment-length", "config", "config-dir"}));
+  if (sub == "describe") return describe(Flags(args, 2, {"no-spread", "config-dir"}));
+  if (sub == "probe")
+    return probe(Flags(
+        args, 2, {"env", "tier", "episodes", "steps", "seed", "threads", "config", "config-dir"}));
   std::fprintf(stderr, "prec pool: unknown subcommand '%s'\n%s", sub.c_str(), kUsage);
   return 2;
 }

@@ -17,32 +17,16 @@ namespace prec::cli {
 namespace {
 
 const char* kUsage =
-    "usage: prec prior train --env E --out FILE [--config config/priors.yaml] [--iterations N]\n"
-    "                        [--seed 0] [--threads 2] [--eval-every 10] [--checkpoint-every 0]\n"
-    "                        [--quiet]\n"
+    "usage: prec prior train --env E --out FILE [--config FILE] [--config-dir DIR]\n"
+    "                        [--iterations N] [--seed 0] [--threads 2] [--eval-every 10]\n"
+    "                        [--checkpoint-every 0] [--quiet]\n"
+    "  --config: ARS settings per env (default DIR/priors.yaml, DIR = ./config or the\n"
+    "  installed share/prec/config)\n"
     "       prec prior eval FILE [--episodes 5] [--seed 100] [--steps 1000]\n";
 
-world::ArsSettings readSettings(const Flags& f, const std::string& env) {
-  // Like pools.yaml, the default is the source tree's, so the command works from any directory.
-  const std::string path = f.get("config", msg(PREC_SOURCE_DIR, "/config/priors.yaml"));
-  YAML::Node root = loadMergedConfig(path);
-  YAML::Node n = root[env];
-  if (!n || !n.IsMap()) throw Error(msg(path, ": no section for env '", env, "'"));
-  world::ArsSettings s;
-  auto num = [&](const char* key) {
-    try {
-      return n[key].as<double>();
-    } catch (const YAML::Exception&) {
-      throw Error(msg(path, ": ", env, ".", key, " is missing or not a number"));
-    }
-  };
-  s.iterations = static_cast<int>(num("iterations"));
-  s.directions = static_cast<int>(num("directions"));
-  s.top = static_cast<int>(num("top"));
-  s.step = num("step");
-  s.noise = num("noise");
-  s.reward_shift = num("reward_shift");
-  s.max_steps = static_cast<int>(num("max_steps"));
+world::ArsConfig readSettings(const Flags& f, const std::string& env) {
+  world::ArsConfig s =
+      world::arsConfigFrom(Config::load(configFile(f, "config", "priors.yaml")).section(env));
   s.iterations = static_cast<int>(f.getInt("iterations", s.iterations));
   s.seed = static_cast<std::uint64_t>(f.getInt("seed", 0));
   s.threads = static_cast<int>(f.getInt("threads", 2));
@@ -58,7 +42,7 @@ std::string checkpointPath(const std::string& out, int iteration) {
 
 int train(const Flags& f) {
   const std::string env = f.require("env"), out = f.require("out");
-  const world::ArsSettings s = readSettings(f, env);
+  const world::ArsConfig s = readSettings(f, env);
   const long long every = f.getInt("checkpoint-every", 0);
   const bool quiet = f.has("quiet");
   f.rejectUnknown();
@@ -133,9 +117,11 @@ int runPrior(const std::vector<std::string>& args) {
     return 2;
   }
   const std::string sub = args[1];
-  Flags f(args, 2);
-  if (sub == "train") return train(f);
-  if (sub == "eval") return eval(f);
+  if (sub == "train")
+    return train(Flags(args, 2,
+                       {"env", "out", "config", "config-dir", "iterations", "seed", "threads",
+                        "eval-every", "checkpoint-every", "quiet"}));
+  if (sub == "eval") return eval(Flags(args, 2, {"episodes", "seed", "steps"}));
   std::fprintf(stderr, "prec prior: unknown subcommand '%s'\n%s", sub.c_str(), kUsage);
   return 2;
 }

@@ -8,6 +8,7 @@
 #include "data/pool.h"
 #include "learning/spr.h"
 #include "learning/spr_features.h"
+#include "util/config.h"
 #include "util/error.h"
 #include "util/progress.h"
 
@@ -15,13 +16,15 @@ namespace prec::cli {
 namespace {
 
 const char* kUsage =
-    "usage: prec spr train --pool FILE --out encoder.bin [--config config/paper.yaml]\n"
-    "                      [--epochs N] [--seed S] [--quiet]\n";
+    "usage: prec spr train --pool FILE --out encoder.bin [--config FILE] [--config-dir DIR]\n"
+    "                      [--epochs N] [--seed S] [--quiet]\n"
+    "  --config  run config whose spr: section is read (default DIR/paper.yaml, DIR = ./config\n"
+    "            or the installed share/prec/config)\n";
 
 int train(const Flags& f) {
   const std::string poolPath = f.require("pool"), out = f.require("out");
   learning::SprConfig config =
-      learning::loadSprConfig(f.get("config", std::string(PREC_SOURCE_DIR) + "/config/paper.yaml"));
+      learning::sprConfigFrom(Config::load(configFile(f, "config", "paper.yaml")).section("spr"));
   config.epochs = static_cast<int>(f.getInt("epochs", config.epochs));
   config.seed = static_cast<std::uint64_t>(f.getInt("seed", static_cast<long long>(config.seed)));
   config.validate();
@@ -30,7 +33,7 @@ int train(const Flags& f) {
               pool.obs_dim, pool.act_dim, poolPath.c_str(), pool.obs_dim + pool.act_dim);
   for (int h : config.hidden) std::printf("-%d", h);
   std::printf("-%d, dropout %g, AdamW lr %g wd %g, batch %d, %d epochs, seed %llu\n", config.latent,
-              config.dropout, config.lr, config.weightDecay, config.batch, config.epochs,
+              config.dropout, config.lr, config.weight_decay, config.batch, config.epochs,
               static_cast<unsigned long long>(config.seed));
   const learning::SprTransitions data = learning::poolTransitions(pool);
   ProgressBar bar("spr epochs", static_cast<std::uint64_t>(config.epochs), !f.has("quiet"));
@@ -61,7 +64,7 @@ int runSpr(const std::vector<std::string>& args) {
     std::fprintf(stderr, "%s", kUsage);
     return 2;
   }
-  return train(Flags(args, 2));
+  return train(Flags(args, 2, {"pool", "out", "config", "config-dir", "epochs", "seed", "quiet"}));
 }
 
 const bool kRegistered = registerCommand(

@@ -16,6 +16,7 @@
 #include "users/preference_dists.h"
 #include "users/scripted_users.h"
 #include "users/spread.h"
+#include "util/config.h"
 #include "util/error.h"
 #include "util/progress.h"
 
@@ -23,23 +24,37 @@ namespace prec::cli {
 namespace {
 
 const char* kUsage =
-    "usage: prec users sample --env E --dist D --users N --labels M --noise 0|1|2 --seed S\n"
-    "                          --pool FILE --out labels.h5 [--config DIR] [--eta 0.5]\n"
-    "       prec users sample-all --pools DIR_OR_PATTERN --out DIR [--users 30 --labels 50\n"
-    "                          --seed 0 --envs ENV,... (default: every robot)]\n"
-    "       prec users noise-rates --pools DIR_OR_PATTERN [--seeds 3 --users 30 --labels 50]\n"
-    "       prec users describe --pool FILE [--csv phi.csv]\n"
-    "       prec users calibrate --pool FILE [--speed-quantile 50] [--holdout]\n"
-    "  a pools pattern contains {env} (data/pools/{env}.h5); a directory means DIR/{env}.h5\n";
+    "usage: prec users sample --env E --dist D --noise 0|1|2 --seed S --pool FILE --out labels.h5\n"
+    "                          [--users N] [--labels M] [--eta X] [--config DIR]\n"
+    "       prec users sample-all --pools DIR_OR_PATTERN --out DIR [--users N --labels M\n"
+    "                          --seed 0 --envs ENV,... (default: every robot)] [--config DIR]\n"
+    "       prec users noise-rates --pools DIR_OR_PATTERN [--seeds 3 --users N --labels M]\n"
+    "                          [--config DIR]\n"
+    "       prec users describe --pool FILE [--csv phi.csv] [--config DIR]\n"
+    "       prec users calibrate --pool FILE [--speed-quantile 50] [--holdout] [--config DIR]\n"
+    "  a pools pattern contains {env} (data/pools/{env}.h5); a directory means DIR/{env}.h5\n"
+    "  --config DIR: descriptors.yaml, users.yaml and paper.yaml (noise levels; data: gives the\n"
+    "  defaults of --users, --labels and --eta). Default ./config, then the installed\n"
+    "  share/prec/config\n";
 
-std::string configDir(const Flags& f) {
-  return f.get("config", std::string(PREC_SOURCE_DIR) + "/config");
+// The config folder: --config DIR here (the flag predates --config-dir elsewhere).
+std::string usersConfigDir(const Flags& f) {
+  if (f.has("config")) return f.get("config", "");
+  return configDir(f);
 }
 
 users::UsersConfig config(const Flags& f, const std::string& env, int noise) {
-  const std::string dir = configDir(f);
-  return users::loadUsersConfig(env, noise, dir + "/descriptors.yaml", dir + "/users.yaml",
-                                dir + "/paper.yaml");
+  const std::string dir = usersConfigDir(f);
+  return users::usersConfigFor(env, noise, Config::load(dir + "/descriptors.yaml"),
+                               Config::load(dir + "/users.yaml"),
+                               Config::load(dir + "/paper.yaml"));
+}
+
+users::DescriptorConfig descriptorsFor(const Flags& f, const std::string& env) {
+  return users::descriptorConfig(
+      users::descriptorsConfigFrom(
+          Config::load(usersConfigDir(f) + "/descriptors.yaml").section("descriptors")),
+      env);
 }
 
 std::string poolPath(const std::string& pattern, const std::string& env) {
@@ -68,9 +83,10 @@ int noiseFlag(const Flags& f) {
   return static_cast<int>(n);
 }
 
-users::SampleSpec spec(const Flags& f) {
-  users::SampleSpec s;
-  s.dist = f.get("dist", s.dist);
+users::SampleConfig spec(const Flags& f, const std::string& dist) {
+  const users::DataConfig data =
+      users::dataConfigFrom(Config::load(usersConfigDir(f) + "/paper.yaml").section("data"));
+  users::SampleConfig s = users::sampleConfig(data, dist, 0);
   s.users = static_cast<int>(f.getInt("users", s.users));
   s.labels_per_user = static_cast<int>(f.getInt("labels", s.labels_per_user));
   s.seed = static_cast<std::uint64_t>(f.getInt("seed", 0));
@@ -80,7 +96,7 @@ users::SampleSpec spec(const Flags& f) {
 }
 
 int sample(const Flags& f) {
-  users::SampleSpec s = spec(f);
+  users::SampleConfig s = spec(f, f.require("dist"));
   s.pool_path = f.require("pool");
   const data::Pool pool = data::loadPool(s.pool_path);
   const std::string env = f.get("env", pool.env);
@@ -104,7 +120,7 @@ int sampleAll(const Flags& f) {
   const auto& dists = users::distNames();
   ProgressBar bar("users sample-all", envs.size() * dists.size() * 3);
   for (const auto& env : envs) {
-    users::SampleSpec s = spec(f);
+    users::SampleConfig s = spec(f, "");
     s.pool_path = poolPath(pattern, env);
     const data::Pool pool = data::loadPool(s.pool_path);
     for (int noise = 0; noise <= 2; ++noise) {
@@ -127,7 +143,7 @@ int noiseRates(const Flags& f) {
   const std::string pattern = f.require("pools");
   const int seeds = static_cast<int>(f.getInt("seeds", 3));
   const auto envs = splitList(f.get("envs", robots::robotNameList(",")));
-  users::SampleSpec s = spec(f);
+  users::SampleConfig s = spec(f, "");  // every distribution in turn
   std::printf(
       "| env | noise | labels | changed | value changed | skipped | paper |"
       " stochastic | myopic | mistake | skip | equal |\n");
@@ -153,8 +169,7 @@ int noiseRates(const Flags& f) {
 
 int describe(const Flags& f) {
   const data::Pool pool = data::loadPool(f.require("pool"));
-  const users::DescriptorParams p =
-      users::loadDescriptorParams(configDir(f) + "/descriptors.yaml", pool.env);
+  const users::DescriptorConfig p = descriptorsFor(f, pool.env);
   const Eigen::MatrixXd phi = users::describePool(pool, p);
   std::fputs(users::formatSpread(users::spreadOf(phi, p.names)).c_str(), stdout);
   if (f.has("csv")) {
@@ -171,10 +186,9 @@ int describe(const Flags& f) {
 int calibrate(const Flags& f) {
   const data::Pool pool = data::loadPool(f.require("pool"));
   const bool holdout = f.has("holdout");
-  const users::DescriptorParams p =
+  const users::DescriptorConfig p =
       users::calibrate(holdout ? users::everyOtherSegment(pool, 0) : pool,
-                       users::loadDescriptorParams(configDir(f) + "/descriptors.yaml", pool.env),
-                       f.getDouble("speed-quantile", 50));
+                       descriptorsFor(f, pool.env), f.getDouble("speed-quantile", 50));
   std::fputs(users::formatCalibration(p).c_str(), stdout);
   if (holdout) std::fputs("held-out (odd) segments:\n", stderr);
   std::fputs(users::formatSpread(
@@ -189,13 +203,22 @@ int runUsers(const std::vector<std::string>& args) {
     std::fputs(kUsage, stderr);
     return args.size() < 2 ? 2 : 0;
   }
-  const Flags f(args, 2);
   const std::string& sub = args[1];
-  if (sub == "sample") return sample(f);
-  if (sub == "sample-all") return sampleAll(f);
-  if (sub == "noise-rates") return noiseRates(f);
-  if (sub == "describe") return describe(f);
-  if (sub == "calibrate") return calibrate(f);
+  if (sub == "sample")
+    return sample(Flags(args, 2,
+                        {"env", "dist", "users", "labels", "noise", "seed", "pool", "out", "eta",
+                         "config", "config-dir"}));
+  if (sub == "sample-all")
+    return sampleAll(
+        Flags(args, 2,
+              {"pools", "out", "users", "labels", "seed", "eta", "envs", "config", "config-dir"}));
+  if (sub == "noise-rates")
+    return noiseRates(Flags(
+        args, 2,
+        {"pools", "seeds", "users", "labels", "seed", "eta", "envs", "config", "config-dir"}));
+  if (sub == "describe") return describe(Flags(args, 2, {"pool", "csv", "config", "config-dir"}));
+  if (sub == "calibrate")
+    return calibrate(Flags(args, 2, {"pool", "speed-quantile", "holdout", "config", "config-dir"}));
   std::fprintf(stderr, "prec users: unknown subcommand '%s'\n%s", sub.c_str(), kUsage);
   return 2;
 }

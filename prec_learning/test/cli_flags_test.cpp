@@ -1,6 +1,12 @@
 // Flags, the parser every `prec` subcommand uses: values, defaults, typed errors, and the
-// unknown-flag check that stops a mistyped flag from running with defaults.
+// unknown-flag check that stops a mistyped flag from running with defaults; then the built
+// `prec` itself, on every subcommand, with a mistyped flag.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <memory>
 
 #include "../cli/command.h"
 #include "util/error.h"
@@ -52,6 +58,56 @@ TEST(CliFlags, RejectUnknownAcceptsEveryFlagThatWasRead) {
   f.get("envs", "all");
   f.has("quiet");
   EXPECT_NO_THROW(f.rejectUnknown());
+}
+
+TEST(CliFlags, DeclaredFlagsRejectAnUnknownOneAtOnce) {
+  const std::vector<std::string> args = {"generate", "--env", "hopper", "--transition", "5000"};
+  try {
+    Flags(args, 1, {"env", "transitions"});
+    FAIL() << "--transition was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown flag --transition "), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("--transitions"), std::string::npos) << e.what();
+  }
+  const Flags ok(args, 1, {"env", "transition"});
+  EXPECT_EQ(ok.getInt("transition", 0), 5000);
+  EXPECT_THROW(ok.get("seed", "0"), Error);  // read but not declared: a bug in the command
+}
+
+// Runs `prec ARGS` and returns (exit status, stderr + stdout).
+std::pair<int, std::string> runPrec(const std::string& args) {
+  const std::string cmd = std::string(PREC_CLI) + " " + args + " 2>&1";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
+  std::string out;
+  std::array<char, 256> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe.get())) out += buf.data();
+  const int status = pclose(pipe.release());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST(CliFlags, EverySubcommandRejectsAMistypedFlagBeforeWorking) {
+  // Each with the flags it requires, so only the typo is wrong.
+  for (const char* sub :
+       {"eval clustering", "pool generate --env hopper --out /nonexistent/x.h5",
+        "pool import --format d4rl in.h5 --out x.h5", "pool describe x.h5",
+        "pool probe --env hopper", "prior train --env hopper --out x.yaml", "prior eval x.yaml",
+        "spr train --pool x.h5 --out x.bin", "users sample --pool x.h5 --out x.h5",
+        "users sample-all --pools d --out d", "users noise-rates --pools d",
+        "users describe --pool x.h5", "users calibrate --pool x.h5",
+        "labels export --db x.db --format csv --out x.csv", "labels stats --db x.db"}) {
+    const auto [status, out] = runPrec(std::string(sub) + " --transition 5000");
+    EXPECT_EQ(status, 1) << sub << ": " << out;
+    EXPECT_NE(out.find("unknown flag --transition "), std::string::npos) << sub << ": " << out;
+  }
+}
+
+TEST(CliFlags, EverySubcommandHasHelp) {
+  for (const char* cmd : {"eval", "pool", "prior", "spr", "users", "labels"}) {
+    const auto [status, out] = runPrec(std::string(cmd) + " --help");
+    EXPECT_EQ(status, 0) << cmd << ": " << out;
+    EXPECT_NE(out.find("usage: prec " + std::string(cmd)), std::string::npos) << cmd << out;
+  }
 }
 
 }  // namespace

@@ -36,7 +36,10 @@ Params readParams(ros::NodeHandle& pnh) {
   pnh.param<std::string>("labels_file", p.labels_file, "");
   pnh.param<std::string>("dist", p.dist, "three_groups");
   pnh.param<std::string>("config_dir", p.config_dir, "");
-  if (p.config_dir.empty()) p.config_dir = std::string(PREC_SOURCE_DIR) + "/config";
+  if (p.config_dir.empty())
+    throw prec::Error(
+        "~config_dir is empty: set it to the folder of descriptors.yaml, users.yaml "
+        "and paper.yaml (the launch files pass the project's config/)");
   pnh.param<std::string>("label_prefix", p.label_prefix, "");
   pnh.param<std::string>("transport", p.transport, "topic");
   pnh.param("users", p.users, 30);
@@ -64,7 +67,7 @@ prec::users::SampledLabels makeLabels(const Params& p) {
   }
   if (p.pool.empty()) throw prec::Error("~pool and ~labels_file are both empty: set one");
   const prec::data::Pool pool = prec::data::loadPool(p.pool);
-  prec::users::SampleSpec spec;
+  prec::users::SampleConfig spec;
   spec.dist = p.dist;
   spec.users = p.users;
   spec.labels_per_user = p.labels_per_user;
@@ -74,8 +77,9 @@ prec::users::SampledLabels makeLabels(const Params& p) {
   const std::string& d = p.config_dir;
   return prec::users::sampleUsers(
       spec, pool,
-      prec::users::loadUsersConfig(pool.env, p.noise, d + "/descriptors.yaml", d + "/users.yaml",
-                                   d + "/paper.yaml"));
+      prec::users::usersConfigFor(pool.env, p.noise, prec::Config::load(d + "/descriptors.yaml"),
+                                  prec::Config::load(d + "/users.yaml"),
+                                  prec::Config::load(d + "/paper.yaml")));
 }
 
 AckKind ackKind(const prec_msgs::LabelAck& a) {

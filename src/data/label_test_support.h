@@ -54,7 +54,7 @@ inline InlineSegment hopperSegment(std::uint32_t length = 4) {
 }
 
 inline std::string fixturePath(const std::string& name) {
-  return std::string(PREC_SOURCE_DIR) + "/test/fixtures/" + name;
+  return std::string(PREC_TEST_ROOT) + "/test/fixtures/" + name;
 }
 
 }  // namespace prec::data::testing

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "data/h5file.h"
+#include "prec_code_version.h"  // generated at build time (src/cmake/code_version.cmake)
 #include "util/error.h"
 
 namespace prec::data {
@@ -130,22 +131,7 @@ std::vector<Episode> episodesFromFlags(const std::vector<float>& rewards,
   return out;
 }
 
-std::string codeVersion() {
-#ifdef PREC_SOURCE_DIR
-  std::string cmd =
-      msg("git -C '", PREC_SOURCE_DIR, "' describe --always --dirty --abbrev=12 2>/dev/null");
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
-  if (pipe) {
-    std::array<char, 128> buf{};
-    if (std::fgets(buf.data(), buf.size(), pipe.get())) {
-      std::string v = buf.data();
-      while (!v.empty() && (v.back() == '\n' || v.back() == '\r')) v.pop_back();
-      if (!v.empty()) return v;
-    }
-  }
-#endif
-  return "unknown";
-}
+std::string codeVersion() { return PREC_CODE_VERSION; }
 
 void savePool(const Pool& pool, const std::string& path, int gzip) {
   pool.validate();

@@ -64,7 +64,8 @@ std::vector<Episode> episodesFromFlags(const std::vector<float>& rewards,
                                        const std::vector<std::uint8_t>& terminals,
                                        const std::vector<std::uint8_t>& timeouts, Tier tier);
 
-// "git describe --always --dirty" of the source tree, or "unknown" outside a checkout.
+// "git describe --always --dirty" of the source tree when the library was built (stamped at
+// build time), or "unknown" when it was built outside a checkout.
 std::string codeVersion();
 
 void savePool(const Pool& pool, const std::string& path, int gzip = 4);

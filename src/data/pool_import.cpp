@@ -6,6 +6,8 @@
 #include <tuple>
 #include <utility>
 
+#include <nlohmann/json.hpp>
+
 #include "data/h5file.h"
 #include "robots/robot_info.h"
 #include "util/error.h"
@@ -150,7 +152,7 @@ Pool importD4rl(const std::string& path, const ImportOptions& options) {
     *cols = static_cast<int>(a.cols());
     *out = std::move(a.values);
   }
-  p.generator = msg("{\"imported\":\"d4rl\",\"source\":\"", path, "\"}");
+  p.generator = nlohmann::json{{"imported", "d4rl"}, {"source", path}}.dump();
   finish(p, options, path);
   return p;
 }
@@ -213,7 +215,7 @@ Pool importMinari(const std::string& path, const ImportOptions& options) {
   if (hint.empty()) hint = envFromText(rootText(h, "dataset_id"));
   if (hint.empty()) hint = envFromText(rootText(h, "env_spec"));
   p.env = resolveEnv(hint, p.obs_dim, p.act_dim, path);
-  p.generator = msg("{\"imported\":\"minari\",\"source\":\"", path, "\"}");
+  p.generator = nlohmann::json{{"imported", "minari"}, {"source", path}}.dump();
   finish(p, options, path);
   return p;
 }

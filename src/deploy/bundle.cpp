@@ -58,6 +58,7 @@ std::vector<BundleFileRef*> fileRefs(Manifest& m) {
     if (c.policy) refs.push_back(&*c.policy);
     if (c.head) refs.push_back(&*c.head);
   }
+  refs.push_back(&m.encoder);
   refs.push_back(&m.report);
   return refs;
 }

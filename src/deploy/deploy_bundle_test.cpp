@@ -71,7 +71,8 @@ TEST_F(DeployBundle, RoundTripIsAcceptedWithEveryCheckListedInOrder) {
             (std::vector<std::string>{
                 "manifest present", "signature present", "signature valid", "manifest well-formed",
                 "sha256 config.text", "sha256 policy_0.bin", "sha256 head_0.bin",
-                "sha256 policy_1.bin", "sha256 head_1.bin", "sha256 validation_report.json",
+                "sha256 policy_1.bin", "sha256 head_1.bin", "sha256 encoder.bin",
+                "sha256 validation_report.json",
                 "cluster 0 validated", "cluster 1 validated", "cluster 2 dropped"}));
   for (const BundleCheck& c : v.checks) EXPECT_TRUE(c.passed) << c.name << ": " << c.detail;
 
@@ -89,7 +90,7 @@ TEST_F(DeployBundle, AFlippedByteAnywhereInAnyFileIsRefusedWithTheRightReason) {
     files.push_back(entry.path().filename());
   std::sort(files.begin(), files.end());
   ASSERT_EQ(files,
-            (std::vector<std::string>{"head_0.bin", "head_1.bin", "manifest.json", "manifest.sig",
+            (std::vector<std::string>{"encoder.bin", "head_0.bin", "head_1.bin", "manifest.json", "manifest.sig",
                                       "policy_0.bin", "policy_1.bin", "validation_report.json"}));
   for (const std::string& name : files) {
     const fs::path path = fs::path(bundle_) / name;

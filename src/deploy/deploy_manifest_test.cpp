@@ -23,6 +23,7 @@ Manifest hashedSample() {
     if (c.policy) c.policy->sha256 = sha256Hex(c.policy->file);
     if (c.head) c.head->sha256 = sha256Hex(c.head->file);
   }
+  m.encoder.sha256 = sha256Hex(m.encoder.file);
   m.report.sha256 = sha256Hex(m.report.file);
   return m;
 }
@@ -52,6 +53,8 @@ TEST(DeployManifest, RoundTripsEveryField) {
   EXPECT_EQ(back.clusters[1].validation.checks[0].value, 1.5);
   EXPECT_TRUE(std::isnan(back.clusters[1].validation.checks[1].value));
   EXPECT_EQ(back.report.sha256, m.report.sha256);
+  EXPECT_EQ(back.encoder.file, "encoder.bin");
+  EXPECT_EQ(back.encoder.sha256, m.encoder.sha256);
   EXPECT_EQ(json::parse(text)["clusters"][1]["validation"]["checks"][1]["value"], nullptr);
 }
 

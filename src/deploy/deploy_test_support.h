@@ -69,6 +69,7 @@ inline Manifest sampleManifest() {
     }
     m.clusters.push_back(c);
   }
+  m.encoder = BundleFileRef{"encoder.bin", ""};
   m.report = BundleFileRef{"validation_report.json", ""};
   return m;
 }
@@ -86,6 +87,7 @@ inline std::vector<BundleFile> payloadsFor(const Manifest& m) {
     if (c.policy) add(*c.policy);
     if (c.head) add(*c.head);
   }
+  add(m.encoder);
   add(m.report);
   return files;
 }

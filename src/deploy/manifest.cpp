@@ -183,6 +183,7 @@ Manifest readManifest(const json& j) {
   const json& clusters = r.array("clusters");
   for (std::size_t i = 0; i < clusters.size(); ++i)
     m.clusters.push_back(readCluster(clusters[i], msg("clusters[", i, "]")));
+  m.encoder = readFileRef(r.at("encoder"), "encoder");
   m.report = readFileRef(r.at("report"), "report");
   r.rejectUnknown();
   return m;
@@ -240,6 +241,7 @@ std::string manifestToJson(const Manifest& m) {
                {"code_version", m.code_version},
                {"seeds", seeds},
                {"clusters", clusters},
+               {"encoder", fileRefJson(m.encoder)},
                {"report", fileRefJson(m.report)}};
   return j.dump(2) + "\n";
 }
@@ -300,6 +302,7 @@ std::optional<ManifestProblem> checkManifest(const Manifest& m) {
     if (c.head)
       if (auto p = checkFileRef(*c.head, field + ".head", names)) return p;
   }
+  if (auto p = checkFileRef(m.encoder, "encoder", names)) return p;
   if (auto p = checkFileRef(m.report, "report", names)) return p;
   return std::nullopt;
 }

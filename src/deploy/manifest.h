@@ -57,6 +57,9 @@ struct Manifest {
   std::string code_version;
   std::map<std::string, std::uint64_t> seeds;  // stream name -> seed
   std::vector<ClusterManifest> clusters;       // exactly k, in index order
+  // The frozen SPR encoder the heads read their features from: the policy server scores a new
+  // user's labelled segments with it to assign them a cluster.
+  BundleFileRef encoder;
   BundleFileRef report;                        // the validation report
 };
 

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "data/pool.h"
 #include "eval/clustering_metrics.h"
@@ -72,35 +72,45 @@ learning::LabelledSegments buildInputs(const users::SampledLabels& s, const data
 void writeRunJson(const fs::path& path, const RunScore& r, const Eigen::MatrixXd& w,
                   const std::vector<int>& z, const std::string& diagnostics) {
   fs::create_directories(path.parent_path());
-  std::ostringstream o;
-  o.precision(10);
-  o << "{\"env\": \"" << r.env << "\", \"dist\": \"" << r.dist << "\", \"seed\": " << r.seed
-    << ", \"k\": " << r.k << ", \"method\": \"" << r.method << "\", \"sh\": " << r.sh
-    << ", \"ch\": " << r.ch << ", \"defined\": " << (r.defined ? "true" : "false")
-    << ", \"non_empty\": " << r.non_empty << ", \"seconds\": " << r.seconds << ",\n \"users\": [";
+  nlohmann::ordered_json users = nlohmann::ordered_json::array();
   for (Eigen::Index i = 0; i < w.rows(); ++i)
-    o << (i ? ",\n  " : "\n  ") << "{\"w\": [" << w(i, 0) << ", " << w(i, 1) << ", " << w(i, 2)
-      << "], \"cluster\": " << z[i] << "}";
-  o << "],\n \"diagnostics\": " << diagnostics << "}\n";
+    users.push_back({{"w", {w(i, 0), w(i, 1), w(i, 2)}}, {"cluster", z[i]}});
+  const nlohmann::ordered_json j = {{"env", r.env},
+                                    {"dist", r.dist},
+                                    {"seed", r.seed},
+                                    {"k", r.k},
+                                    {"method", r.method},
+                                    {"sh", r.sh},
+                                    {"ch", r.ch},
+                                    {"defined", r.defined},
+                                    {"non_empty", r.non_empty},
+                                    {"seconds", r.seconds},
+                                    {"users", users},
+                                    {"diagnostics", nlohmann::ordered_json::parse(diagnostics)}};
   const fs::path tmp = path.string() + ".tmp";
-  std::ofstream(tmp) << o.str();
+  std::ofstream(tmp) << j.dump(1) << "\n";
   fs::rename(tmp, path);  // a run counts as finished only once its file is complete
 }
 
 RunScore readRunJson(const fs::path& path) {
-  const YAML::Node j = YAML::LoadFile(path.string());  // JSON is YAML's flow subset
-  RunScore r;
-  r.env = j["env"].as<std::string>();
-  r.dist = j["dist"].as<std::string>();
-  r.method = j["method"].as<std::string>();
-  r.seed = j["seed"].as<std::uint64_t>();
-  r.k = j["k"].as<int>();
-  r.sh = j["sh"].as<double>();
-  r.ch = j["ch"].as<double>();
-  r.defined = j["defined"].as<bool>();
-  r.non_empty = j["non_empty"].as<int>();
-  r.seconds = j["seconds"].as<double>();
-  return r;
+  try {
+    std::ifstream in(path);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    RunScore r;
+    r.env = j.at("env").get<std::string>();
+    r.dist = j.at("dist").get<std::string>();
+    r.method = j.at("method").get<std::string>();
+    r.seed = j.at("seed").get<std::uint64_t>();
+    r.k = j.at("k").get<int>();
+    r.sh = j.at("sh").get<double>();
+    r.ch = j.at("ch").get<double>();
+    r.defined = j.at("defined").get<bool>();
+    r.non_empty = j.at("non_empty").get<int>();
+    r.seconds = j.at("seconds").get<double>();
+    return r;
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(msg(path.string(), ": not a finished run (", e.what(), "); delete it to redo"));
+  }
 }
 
 }  // namespace

@@ -8,20 +8,23 @@
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
+#include "util/config.h"
 
 namespace prec::eval {
 
-struct ClusteringExperimentSpec {
+struct ClusteringExperimentConfig {
   std::vector<std::string> envs;
   std::vector<std::string> dists;
   std::vector<int> ks;
   std::vector<std::uint64_t> seeds;
   std::vector<std::string> methods;  // registry names
-  YAML::Node config;                 // merged config (paper.yaml keys)
-  std::string config_path;           // the file it came from (for the spr: section)
-  std::string pool_pattern = "data/pools/{env}.h5";
-  std::string out_dir = "results/clustering";
+  // The run config (config/paper.yaml keys): spr, baselines, reward_heads, em, data and noise
+  // all come from it.
+  Config config;
+  Config descriptors;        // config/descriptors.yaml
+  Config users;              // config/users.yaml (preference distributions)
+  std::string pool_pattern;  // {env} is replaced by the env name
+  std::string out_dir;
   int noise_level = 0;
   bool progress = true;
 };
@@ -36,7 +39,7 @@ struct RunScore {
   double seconds = 0;
 };
 
-std::vector<RunScore> runClusteringExperiment(const ClusteringExperimentSpec& spec);
+std::vector<RunScore> runClusteringExperiment(const ClusteringExperimentConfig& spec);
 
 // Markdown tables: Table 1 (mean over envs, dists and seeds) and the per-env table. The best
 // mean per column and every method whose paired two-sided Wilcoxon p >= 0.05 against it are

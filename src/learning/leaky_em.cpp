@@ -3,29 +3,29 @@
 #include <cmath>
 #include <limits>
 
-#include "learning/baselines/clustering_method.h"
 #include "nn/rng.h"
 #include "util/error.h"
 
 namespace prec::learning {
 
-LeakyEmConfig leakyEmConfigFrom(const YAML::Node& config) {
+LeakyEmConfig leakyEmConfigFrom(const ConfigSection& section) {
   LeakyEmConfig c;
-  c.nu = configOr(config, "em", "nu", c.nu);
-  c.init_epochs = configOr(config, "em", "init_epochs", c.init_epochs);
-  c.iterations = configOr(config, "em", "iterations", c.iterations);
-  c.epochs_per_iteration = configOr(config, "em", "epochs_per_iteration", c.epochs_per_iteration);
-  c.seed = configOr<std::uint64_t>(config, "em", "seed", c.seed);
-  c.init = configOr<std::string>(config, "em", "init", c.init);
-  const std::string empty = configOr<std::string>(config, "em", "empty_clusters", "reassign");
+  c.nu = section.get<double>("nu");
+  c.init_epochs = section.get<int>("init_epochs");
+  c.iterations = section.get<int>("iterations");
+  c.epochs_per_iteration = section.get<int>("epochs_per_iteration");
+  c.seed = section.get<std::uint64_t>("seed");
+  c.init = section.get<std::string>("init");
+  const std::string empty = section.get<std::string>("empty_clusters");
+  section.rejectUnknown();
   if (empty == "keep")
     c.empty = EmptyClusters::kKeep;
   else if (empty == "reassign")
     c.empty = EmptyClusters::kReassign;
   else
-    throw Error(msg("em.empty_clusters: '", empty, "' is not one of keep, reassign"));
-  if (!(c.nu >= 0 && c.nu < 1)) throw Error(msg("em.nu: ", c.nu, " is not in [0, 1)"));
-  if (c.init == "PREC") throw Error("em.init: 'PREC' cannot initialise itself");
+    section.fail("empty_clusters", "is not one of keep, reassign");
+  if (!(c.nu >= 0 && c.nu < 1)) section.fail("nu", "is not in [0, 1)");
+  if (c.init == "PREC") section.fail("init", "cannot initialise PREC itself");
   return c;
 }
 

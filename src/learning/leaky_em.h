@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
 #include <Eigen/Core>
 
 #include "learning/labelled_segments.h"
 #include "learning/reward_heads.h"
+#include "util/config.h"
 
 namespace prec::learning {
 
@@ -31,17 +31,18 @@ namespace prec::learning {
 //              falls outside the theorem. Such steps are flagged in the ELBO log.
 enum class EmptyClusters { kKeep, kReassign };
 
+// The em: section of a run config (config/paper.yaml documents every key).
 struct LeakyEmConfig {
-  double nu = 0.05;
-  int init_epochs = 6;
-  int iterations = 8;
-  int epochs_per_iteration = 3;
+  double nu = 0;
+  int init_epochs = 0;
+  int iterations = 0;
+  int epochs_per_iteration = 0;
   std::uint64_t seed = 0;
-  std::string init = "K-Means";  // clustering method giving z at initialisation (see .cpp)
-  EmptyClusters empty = EmptyClusters::kReassign;
+  std::string init;  // clustering method giving z at initialisation (see .cpp)
+  EmptyClusters empty = EmptyClusters::kKeep;  // key empty_clusters
 };
-// Reads the em: section; absent keys keep the defaults above.
-LeakyEmConfig leakyEmConfigFrom(const YAML::Node& config);
+// Every key is required; throws prec::Error naming the key and the file.
+LeakyEmConfig leakyEmConfigFrom(const ConfigSection& section);
 
 // log rho_k = -log K.
 Eigen::VectorXd uniformLogPrior(int k);

@@ -29,6 +29,7 @@
 #include <ctime>
 
 #include "learning/leaky_em.h"
+#include "learning/learning_test_config.h"
 #include "learning/synthetic_labels_test_support.h"
 
 namespace prec::learning {
@@ -115,7 +116,7 @@ void BM_EmIteration(benchmark::State& state) {
   SyntheticSet s = makeSyntheticSet(spec);
   if (distinct) s.data = distinctSegments(s.data);
   const LabelledSegments& data = s.data;
-  RewardHeads heads(RewardHeadConfig{}, kDim, kK, 1);
+  RewardHeads heads(paperRewardHeads(), kDim, kK, 1);
   std::vector<int> z(spec.users);
   for (int i = 0; i < spec.users; ++i) z[i] = i % kK;
   const Eigen::VectorXd log_rho = uniformLogPrior(kK);

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "learning/leaky_em.h"
+#include "learning/learning_test_config.h"
 #include "learning/synthetic_labels_test_support.h"
 #include "util/error.h"
 
@@ -171,9 +172,9 @@ TEST(LeakyEm, RecoversGroupsAndAssignsNewUsers) {
   spec.segments = 150;
   spec.seed = 4;
   const SyntheticSet s = makeSyntheticSet(spec);
-  RewardHeadConfig hc;
+  RewardHeadConfig hc = paperRewardHeads();
   hc.batch = 64;
-  LeakyEmConfig em;
+  LeakyEmConfig em = paperLeakyEm();
   em.init_epochs = 6;
   em.iterations = 4;
   RewardHeads heads(hc, s.data.featureDim(), 3, 1);
@@ -215,9 +216,9 @@ TEST(LeakyEm, ReassignKeepsEveryClusterServed) {
   spec.labels_per_user = 20;
   spec.seed = 8;
   const SyntheticSet s = makeSyntheticSet(spec);
-  RewardHeadConfig hc;
+  RewardHeadConfig hc = paperRewardHeads();
   hc.batch = 64;
-  LeakyEmConfig em;
+  LeakyEmConfig em = paperLeakyEm();
   em.init_epochs = 2;
   em.iterations = 2;
   em.epochs_per_iteration = 1;
@@ -232,14 +233,22 @@ TEST(LeakyEm, ReassignKeepsEveryClusterServed) {
 }
 
 TEST(LeakyEm, ConfigFromYaml) {
-  const YAML::Node cfg = YAML::Load("{em: {nu: 0.1, iterations: 2, empty_clusters: keep}}");
-  const LeakyEmConfig c = leakyEmConfigFrom(cfg);
+  const Config cfg = paperConfig("{em: {nu: 0.1, iterations: 2, empty_clusters: keep}}");
+  const LeakyEmConfig c = leakyEmConfigFrom(cfg.section("em"));
   EXPECT_EQ(c.nu, 0.1);
   EXPECT_EQ(c.iterations, 2);
-  EXPECT_EQ(c.init_epochs, 6);
+  EXPECT_EQ(c.init_epochs, 6);  // paper.yaml's
   EXPECT_EQ(c.empty, EmptyClusters::kKeep);
-  EXPECT_THROW(leakyEmConfigFrom(YAML::Load("{em: {nu: 1.5}}")), Error);
-  EXPECT_THROW(leakyEmConfigFrom(YAML::Load("{em: {empty_clusters: merge}}")), Error);
+  EXPECT_THROW(leakyEmConfigFrom(paperConfig("{em: {nu: 1.5}}").section("em")), Error);
+  EXPECT_THROW(leakyEmConfigFrom(paperConfig("{em: {empty_clusters: merge}}").section("em")),
+               Error);
+  // Every key is required: nothing falls back to a value compiled into the code.
+  try {
+    leakyEmConfigFrom(Config::parse("{em: {nu: 0.1}}", "inline").section("em"));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "config inline: em.init_epochs: missing");
+  }
 }
 
 }  // namespace

@@ -30,7 +30,8 @@ void BM_SprEpoch(benchmark::State& state) {
     return m;
   };
   const nn::Matrix s = draw(11), a = draw(3), next = draw(11);
-  SprConfig config;  // paper defaults
+  const SprConfig config =
+      sprConfigFrom(Config::load(std::string(PREC_TEST_ROOT) + "/config/paper.yaml").section("spr"));
   SprTrainer trainer({s, a, next}, config);
   double cpu = 0;
   for (auto _ : state) {

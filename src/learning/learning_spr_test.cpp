@@ -38,7 +38,8 @@ SprConfig smallConfig() {
   SprConfig c;
   c.hidden = {32, 32};
   c.latent = 16;
-  c.predictorHidden = 32;
+  c.predictor_hidden = 32;
+  c.weight_decay = 1e-4;
   c.batch = 64;
   c.epochs = 6;
   c.lr = 3e-3;
@@ -120,31 +121,40 @@ TEST(LearningSpr, FeatureCacheMatchesTheEncoderPerStep) {
 }
 
 TEST(LearningSpr, ConfigFromPaperYamlAndBadValues) {
-  const SprConfig c = loadSprConfig(std::string(PREC_SOURCE_DIR) + "/config/paper.yaml");
+  const std::string dir = std::string(PREC_TEST_ROOT) + "/config/";
+  const SprConfig c = sprConfigFrom(Config::load(dir + "paper.yaml").section("spr"));
   EXPECT_EQ(c.hidden, (std::vector<int>{256, 256}));
   EXPECT_EQ(c.latent, 128);
+  EXPECT_EQ(c.predictor_hidden, 256);
   EXPECT_EQ(c.batch, 1024);
   EXPECT_EQ(c.epochs, 20);
   EXPECT_DOUBLE_EQ(c.lr, 3e-4);
-  EXPECT_DOUBLE_EQ(c.weightDecay, 1e-4);
+  EXPECT_DOUBLE_EQ(c.weight_decay, 1e-4);
   EXPECT_DOUBLE_EQ(c.dropout, 0.1);
   // ci.yaml overrides two keys over paper.yaml through `base:`; the rest is inherited.
-  const SprConfig ci = loadSprConfig(std::string(PREC_SOURCE_DIR) + "/config/ci.yaml");
+  const SprConfig ci = sprConfigFrom(Config::load(dir + "ci.yaml").section("spr"));
   EXPECT_EQ(ci.epochs, 2);
   EXPECT_EQ(ci.batch, 256);
   EXPECT_EQ(ci.hidden, (std::vector<int>{256, 256}));
   // A config with no spr: section of its own takes the whole section from its base.
   const std::string inherit = testing::TempDir() + "prec_spr_base_" + std::to_string(::getpid());
-  std::ofstream(inherit) << "base: " << PREC_SOURCE_DIR << "/config/paper.yaml\n";
-  EXPECT_EQ(loadSprConfig(inherit).epochs, 20);
+  std::ofstream(inherit) << "base: " << dir << "paper.yaml\n";
+  EXPECT_EQ(sprConfigFrom(Config::load(inherit).section("spr")).epochs, 20);
   std::remove(inherit.c_str());
+  // A bad value names the key; a missing key names the key and the file.
   const std::string path = testing::TempDir() + "prec_spr_bad_" + std::to_string(::getpid());
-  std::ofstream(path) << "spr:\n  batch: 0\n";
+  std::ofstream(path) << "base: " << dir << "paper.yaml\nspr:\n  batch: 0\n";
   try {
-    loadSprConfig(path);
+    sprConfigFrom(Config::load(path).section("spr"));
     FAIL();
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "spr.batch: value 0 is not > 0");
+  }
+  try {
+    sprConfigFrom(Config::parse("spr: {latent: 4}", "inline").section("spr"));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "config inline: spr.hidden: missing");
   }
   std::remove(path.c_str());
   const Synthetic d = makeData(10, 5);

@@ -2,7 +2,7 @@
 // The initial assignment comes from the clustering method named by em.init (default
 // "K-Means": users' good/bad centroids of SPR features, which uses labels only, never phi or
 // ground truth), seeded with the run's seed; the heads are seeded from the same seed.
-#include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "learning/baselines/clustering_method.h"
 #include "learning/prec_fit.h"
@@ -24,17 +24,15 @@ class PrecClustering : public ClusteringMethod {
   }
 
   std::string diagnosticsJson() const override {
-    std::ostringstream out;
-    out.precision(10);
-    out << "{\"elbo_log\": [";
-    for (std::size_t i = 0; i < log_.size(); ++i) {
-      const ElboRecord& r = log_[i];
-      out << (i ? ", " : "") << "{\"iteration\": " << r.iteration << ", \"phase\": \"" << r.phase
-          << "\", \"elbo\": " << r.elbo << ", \"non_empty\": " << r.non_empty
-          << ", \"reassigned\": " << r.reassigned << ", \"loss\": " << r.loss << "}";
-    }
-    out << "]}";
-    return out.str();
+    nlohmann::ordered_json log = nlohmann::ordered_json::array();
+    for (const ElboRecord& r : log_)
+      log.push_back({{"iteration", r.iteration},
+                     {"phase", r.phase},
+                     {"elbo", r.elbo},
+                     {"non_empty", r.non_empty},
+                     {"reassigned", r.reassigned},
+                     {"loss", r.loss}});
+    return nlohmann::ordered_json{{"elbo_log", log}}.dump();
   }
 
  private:

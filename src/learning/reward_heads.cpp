@@ -5,21 +5,21 @@
 #include <random>
 #include <type_traits>
 
-#include "learning/baselines/clustering_method.h"
 #include "nn/losses.h"
 #include "nn/rng.h"
 #include "util/error.h"
 
 namespace prec::learning {
 
-RewardHeadConfig rewardHeadConfigFrom(const YAML::Node& config) {
+RewardHeadConfig rewardHeadConfigFrom(const ConfigSection& section) {
   RewardHeadConfig c;
-  c.ensemble = configOr(config, "reward_heads", "ensemble", c.ensemble);
-  c.hidden = configOr(config, "reward_heads", "hidden", c.hidden);
-  c.dropout = configOr(config, "reward_heads", "dropout", c.dropout);
-  c.lr = configOr(config, "reward_heads", "lr", c.lr);
-  c.weight_decay = configOr(config, "reward_heads", "weight_decay", c.weight_decay);
-  c.batch = configOr(config, "reward_heads", "batch", c.batch);
+  c.ensemble = section.get<int>("ensemble");
+  c.hidden = section.get<std::vector<int>>("hidden");
+  c.dropout = section.get<double>("dropout");
+  c.lr = section.get<double>("lr");
+  c.weight_decay = section.get<double>("weight_decay");
+  c.batch = section.get<int>("batch");
+  section.rejectUnknown();
   if (c.ensemble < 1) throw Error(msg("reward_heads.ensemble: ", c.ensemble, " is not >= 1"));
   if (c.dropout < 0 || c.dropout >= 1)
     throw Error(msg("reward_heads.dropout: ", c.dropout, " is not in [0, 1)"));

@@ -11,25 +11,26 @@
 #include <cstdint>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
 #include <Eigen/Core>
 
 #include "learning/labelled_segments.h"
 #include "nn/adamw.h"
 #include "nn/ensemble.h"
+#include "util/config.h"
 
 namespace prec::learning {
 
+// The reward_heads: section of a run config (config/paper.yaml documents every key).
 struct RewardHeadConfig {
-  int ensemble = 3;
-  std::vector<int> hidden = {128, 128};
-  double dropout = 0.1;
-  double lr = 3e-4;
-  double weight_decay = 1e-5;
-  int batch = 256;  // segments (labels) per minibatch; <= 0 means full batch
+  int ensemble = 0;
+  std::vector<int> hidden;
+  double dropout = 0;
+  double lr = 0;
+  double weight_decay = 0;
+  int batch = 0;  // segments (labels) per minibatch; <= 0 means full batch
 };
-// Reads the reward_heads: section (paper.yaml keys); absent keys keep the defaults above.
-RewardHeadConfig rewardHeadConfigFrom(const YAML::Node& config);
+// Every key is required; throws prec::Error naming the key and the file.
+RewardHeadConfig rewardHeadConfigFrom(const ConfigSection& section);
 
 template <typename S>
 class RewardHeadsT {

@@ -1,7 +1,5 @@
 #include "learning/spr.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -48,31 +46,25 @@ void SprConfig::validate() const {
   if (!(dropout >= 0 && dropout < 1))
     throw Error(msg("spr.dropout: value ", dropout, " not in [0, 1)"));
   if (!(lr > 0)) throw Error(msg("spr.lr: value ", lr, " is not > 0"));
-  if (!(weightDecay >= 0)) throw Error(msg("spr.weight_decay: value ", weightDecay, " is < 0"));
+  if (!(weight_decay >= 0)) throw Error(msg("spr.weight_decay: value ", weight_decay, " is < 0"));
   if (batch <= 0) throw Error(msg("spr.batch: value ", batch, " is not > 0"));
   if (epochs < 0) throw Error(msg("spr.epochs: value ", epochs, " is < 0"));
-  if (predictorHidden <= 0)
-    throw Error(msg("spr.predictor_hidden: value ", predictorHidden, " is not > 0"));
+  if (predictor_hidden <= 0)
+    throw Error(msg("spr.predictor_hidden: value ", predictor_hidden, " is not > 0"));
 }
 
-SprConfig loadSprConfig(const std::string& yamlPath) {
-  const YAML::Node root = loadMergedConfig(yamlPath);  // honours `base:`, like every config
-  const YAML::Node n = root["spr"];
-  if (!n) throw Error(msg(yamlPath, " has no spr: section"));
+SprConfig sprConfigFrom(const ConfigSection& section) {
   SprConfig c;
-  try {
-    if (n["hidden"]) c.hidden = n["hidden"].as<std::vector<int>>();
-    if (n["latent"]) c.latent = n["latent"].as<int>();
-    if (n["dropout"]) c.dropout = n["dropout"].as<double>();
-    if (n["predictor_hidden"]) c.predictorHidden = n["predictor_hidden"].as<int>();
-    if (n["lr"]) c.lr = n["lr"].as<double>();
-    if (n["weight_decay"]) c.weightDecay = n["weight_decay"].as<double>();
-    if (n["batch"]) c.batch = n["batch"].as<int>();
-    if (n["epochs"]) c.epochs = n["epochs"].as<int>();
-    if (n["seed"]) c.seed = n["seed"].as<std::uint64_t>();
-  } catch (const YAML::Exception& e) {
-    throw Error(msg(yamlPath, ": spr: ", e.what()));
-  }
+  c.hidden = section.get<std::vector<int>>("hidden");
+  c.latent = section.get<int>("latent");
+  c.dropout = section.get<double>("dropout");
+  c.predictor_hidden = section.get<int>("predictor_hidden");
+  c.lr = section.get<double>("lr");
+  c.weight_decay = section.get<double>("weight_decay");
+  c.batch = section.get<int>("batch");
+  c.epochs = section.get<int>("epochs");
+  c.seed = section.get<std::uint64_t>("seed");
+  section.rejectUnknown();
   c.validate();
   return c;
 }
@@ -186,11 +178,11 @@ SprTrainer::SprTrainer(const SprTransitions& data, const SprConfig& config)
   targets_ = ((targets_.colwise() - tMean).array().colwise() * tInv.array()).matrix();
 
   encoder_ = nn::Mlp(encoderShape(config_, obsDim_ + actDim_), nn::deriveSeed(config_.seed, 1));
-  predictor_ = nn::Mlp(nn::MlpConfig{{config_.latent, config_.predictorHidden, obsDim_}, 0.0},
+  predictor_ = nn::Mlp(nn::MlpConfig{{config_.latent, config_.predictor_hidden, obsDim_}, 0.0},
                        nn::deriveSeed(config_.seed, 2));
   nn::AdamWConfig opt;
   opt.lr = config_.lr;
-  opt.weightDecay = config_.weightDecay;
+  opt.weightDecay = config_.weight_decay;
   encoderOpt_ = nn::AdamW(opt, encoder_.numParams());
   predictorOpt_ = nn::AdamW(opt, predictor_.numParams());
   const nn::Index b = std::min<nn::Index>(config_.batch, n);

@@ -16,6 +16,7 @@
 
 #include "nn/adamw.h"
 #include "nn/mlp.h"
+#include "util/config.h"
 
 namespace prec::data {
 struct Pool;
@@ -23,20 +24,21 @@ struct Pool;
 
 namespace prec::learning {
 
+// The spr: section of a run config (config/paper.yaml documents every key and its value).
 struct SprConfig {
-  std::vector<int> hidden{256, 256};
-  int latent = 128;
-  double dropout = 0.1;
-  int predictorHidden = 256;  // the seed does not give the predictor's width; the peer's
-  double lr = 3e-4;
-  double weightDecay = 1e-4;
-  int batch = 1024;
-  int epochs = 20;
+  std::vector<int> hidden;
+  int latent = 0;
+  double dropout = 0;
+  int predictor_hidden = 0;
+  double lr = 0;
+  double weight_decay = 0;
+  int batch = 0;
+  int epochs = 0;
   std::uint64_t seed = 0;
   void validate() const;  // throws prec::Error naming the key and value
 };
-// Reads the `spr:` section of a config file (config/paper.yaml); missing keys keep defaults.
-SprConfig loadSprConfig(const std::string& yamlPath);
+// Every key is required; throws prec::Error naming the key and the file.
+SprConfig sprConfigFrom(const ConfigSection& section);
 
 // Transitions as column-per-sample views: states and nextStates obs_dim x N, actions act_dim x N.
 // A row-major N x dim buffer (the pool's layout) is exactly such a matrix: no copy needed.

@@ -12,11 +12,14 @@
 #include "data/label_io.h"
 #include "data/label_store.h"
 #include "data/pool.h"
+#include "learning/heldout.h"
 #include "learning/labelled_inputs.h"
 #include "learning/prec_fit.h"
 #include "nn/blas.h"
 #include "pipeline/em_checkpoint.h"
+#include "pipeline/run_context.h"
 #include "pipeline/run_dir.h"
+#include "pipeline/deploy_stages.h"
 #include "pipeline/stage_configs.h"
 #include "policy/iql.h"
 #include "policy/relabel.h"
@@ -34,6 +37,10 @@ namespace {
 // Share of the whole run each stage takes, for one progress figure over the run. IQL
 // dominates (K x steps gradient steps).
 constexpr double kSprShare = 0.04, kEmShare = 0.03, kRelabelShare = 0.01, kIqlShare = 0.90;
+// Seed stream of the held-out label split (derived from em.seed).
+constexpr std::uint64_t kHeldOutStream = 11;
+// IQL trainer threads: both cores, one BLAS thread each.
+constexpr int kIqlWorkers = 2;
 // Transitions per encoder/heads pass when relabelling.
 constexpr nn::Index kRelabelChunk = 4096;
 
@@ -59,68 +66,6 @@ int usersWithLabels(const data::LabelSet& labels) {
   return static_cast<int>(std::count(seen.begin(), seen.end(), 1));
 }
 
-void checkCancel(const std::atomic<bool>* cancel, const std::string& where) {
-  if (cancel && cancel->load()) throw Cancelled(msg("training cancelled during ", where));
-}
-
-double since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// Progress over the whole run, with an ETA from this process's own pace.
-class ProgressReporter {
- public:
-  explicit ProgressReporter(std::function<void(const TrainProgress&)> sink)
-      : sink_(std::move(sink)) {}
-  void report(const std::string& stage, int cluster, double overall, double stage_progress,
-              double objective, const std::string& message) {
-    if (!sink_) return;
-    std::lock_guard<std::mutex> lock(mutex_);
-    TrainProgress p;
-    p.stage = stage;
-    p.cluster = cluster;
-    p.progress = std::clamp(overall, 0.0, 1.0);
-    p.stage_progress = std::clamp(stage_progress, 0.0, 1.0);
-    p.objective = objective;
-    p.message = message;
-    if (start_ < 0) start_ = p.progress;
-    const double elapsed = since(t0_);
-    if (p.progress > start_ + 1e-4 && elapsed > 1.0)
-      p.eta_seconds = elapsed * (1.0 - p.progress) / (p.progress - start_);
-    sink_(p);
-  }
-
- private:
-  std::function<void(const TrainProgress&)> sink_;
-  std::mutex mutex_;
-  double start_ = -1;  // the progress when this process started (a resumed run starts late)
-  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
-};
-
-// Wall seconds per stage, summed over every process that worked on the run.
-class StageTimer {
- public:
-  explicit StageTimer(RunDir dir) : dir_(std::move(dir)) {
-    if (fs::exists(dir_.timings())) totals_ = json::parse(readText(dir_.timings()));
-  }
-  void add(const std::string& stage, double seconds) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    totals_[stage] = totals_.value(stage, 0.0) + seconds;
-    writeTextAtomically(dir_.timings(), totals_.dump(1));
-  }
-  std::vector<std::pair<std::string, double>> all() const {
-    std::vector<std::pair<std::string, double>> out;
-    for (auto it = totals_.begin(); it != totals_.end(); ++it)
-      out.emplace_back(it.key(), it.value().get<double>());
-    return out;
-  }
-
- private:
-  RunDir dir_;
-  std::mutex mutex_;
-  json totals_ = json::object();
-};
-
 json requestJson(const TrainRequest& r, const std::string& run_id) {
   return {{"run_id", run_id},           {"env", r.env},
           {"k", r.k},                   {"config_path", r.config_path},
@@ -139,18 +84,6 @@ void checkSameRun(const RunDir& dir, const TrainRequest& r, const std::string& r
                       " (resume with the same request, or use another run id)"));
 }
 
-// What every stage shares.
-struct Run {
-  const TrainRequest& request;
-  RunDir dir;
-  StageConfigs cfg;
-  data::LabelSet labels;
-  data::Pool pool;
-  ProgressReporter& progress;
-  StageTimer& timer;
-  const std::atomic<bool>* cancel;
-};
-
 // Stage 1: SPR on every pool transition; the frozen encoder is the checkpoint.
 learning::Encoder sprStage(Run& run) {
   if (fs::exists(run.dir.encoder())) return learning::Encoder::load(run.dir.encoder().string());
@@ -168,7 +101,7 @@ learning::Encoder sprStage(Run& run) {
   learning::Encoder encoder = trainer.encoder();
   writeTextAtomically(run.dir.sprLog(), json{{"loss", losses}}.dump(1));
   writeAtomically(run.dir.encoder(), [&](const std::string& tmp) { encoder.save(tmp); });
-  run.timer.add("spr", since(t0));
+  run.timer.add("spr", secondsSince(t0));
   return encoder;
 }
 
@@ -198,7 +131,7 @@ EmCheckpoint emStage(Run& run, learning::Encoder& encoder, const data::LabelSet&
   heads = std::move(fit.heads);
   EmCheckpoint em{train_labels.user_ids, std::move(fit.em)};
   saveEmCheckpoint(run.dir, heads, em);
-  run.timer.add("em", since(t0));
+  run.timer.add("em", secondsSince(t0));
   return em;
 }
 
@@ -228,7 +161,7 @@ std::vector<std::vector<float>> relabelStage(Run& run, learning::Encoder& encode
   }
   run.progress.report("relabel", -1, kSprShare + kEmShare + kRelabelShare, 1, 0,
                       msg(k, " clusters x ", run.pool.size(), " transitions"));
-  run.timer.add("relabel", since(t0));
+  run.timer.add("relabel", secondsSince(t0));
   return out;
 }
 
@@ -281,7 +214,7 @@ void iqlStage(Run& run, const std::vector<std::vector<float>>& rewards,
                       [&](const std::string& tmp) { trainer.saveCheckpoint(tmp); });
     }
     writeAtomically(run.dir.policy(c), [&](const std::string& tmp) { trainer.policy().save(tmp); });
-    run.timer.add(msg("iql_cluster_", c), since(t0));
+    run.timer.add(msg("iql_cluster_", c), secondsSince(t0));
   };
   std::vector<int> queue(clusters.rbegin(), clusters.rend());
   std::mutex queue_mutex;
@@ -384,22 +317,42 @@ TrainResult train(const TrainRequest& r,
                     [&](const std::string& tmp) { data::saveLabels(tmp, requestLabels(r)); });
   ProgressReporter progress(on_progress);
   StageTimer timer(dir);
-  Run run{r,  dir, readStageConfigs(config), data::loadLabels(dir.labels().string()),
+  Run run{r,           run_id, dir,   readStageConfigs(config), data::loadLabels(dir.labels().string()),
           data::loadPool(r.pool_path), progress, timer, cancel};
   if (run.pool.env != r.env)
     throw Error(msg("pool_path: ", r.pool_path, " holds env '", run.pool.env, "', not '", r.env,
                     "'"));
 
   learning::Encoder encoder = sprStage(run);
+  // The gate scores each head on held-out labels of its own users: hold them out of EM.
+  const learning::HeldOutSplit split = learning::splitHeldOut(
+      run.labels, run.cfg.gate.heldout_share, nn::deriveSeed(run.cfg.clustering.em.seed, kHeldOutStream));
   learning::RewardHeads heads;
-  const EmCheckpoint em = emStage(run, encoder, run.labels, heads);
+  const EmCheckpoint em = emStage(run, encoder, split.train, heads);
+  const std::vector<int> served = servedClusters(em.result.z, r.k, run.cfg.deploy.empty_clusters);
   const std::vector<std::vector<float>> rewards = relabelStage(run, encoder, heads);
-  std::vector<int> clusters(r.k);
-  for (int c = 0; c < r.k; ++c) clusters[c] = c;
-  iqlStage(run, rewards, clusters, 2);
+  iqlStage(run, rewards, served, kIqlWorkers);
+  const learning::LabelledSegments heldout =
+      learning::labelledSegmentsFrom(split.heldout, run.pool, encoder);
+  const deploy::GateResult gate = validateStage(run, encoder, heads, heldout, em, served);
+  const std::string bundle = bundleStage(run, gate, served);
 
   TrainResult result;
   result.run_id = run_id;
+  result.bundle_dir = bundle;
+  result.validated = gate.passed;
+  for (const deploy::ClusterGateResult& g : gate.clusters) {
+    ClusterOutcome o;
+    o.cluster = g.index;
+    o.users = g.users;
+    o.empty = g.empty;
+    o.validated = g.validation.passed;
+    if (const deploy::ValidationCheck* f = g.firstFailed()) o.failed_check = f->name + ": " + f->detail;
+    else if (!o.validated) o.failed_check = "not served (empty, dropped)";
+    result.clusters.push_back(std::move(o));
+  }
+  result.verdict = gate.passed ? msg("validated: ", served.size(), " of ", r.k, " clusters served, every one passed the gate")
+                               : "NOT validated: a served cluster failed the gate (see the report)";
   result.user_ids = em.user_ids;
   result.assignment = em.result.z;
   for (Eigen::Index i = 0; i < em.result.gamma.rows(); ++i)  // row-major N x K

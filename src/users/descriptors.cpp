@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include <yaml-cpp/yaml.h>
 
 #include "robots/robot_info.h"
 #include "util/error.h"
@@ -57,7 +56,7 @@ void tilt(const Layout& l, const float* o, double* angle, double* rate) {
 }
 
 // Postural stability raw: sqrt(sum_t u_t (theta_t^2 + (tau * omega_t)^2)), rad.
-double postureRaw(const DescriptorParams& p, const Layout& l, const SegmentView& s,
+double postureRaw(const DescriptorConfig& p, const Layout& l, const SegmentView& s,
                   const std::vector<double>& u) {
   double acc = 0;
   for (int t = 0; t < s.length; ++t) {
@@ -127,7 +126,7 @@ double directionRaw(const Layout& l, const SegmentView& s, const std::vector<dou
 }
 
 // Target-speed tracking raw: sqrt(sum_t u_t (vx_t - v*)^2), m/s.
-double speedRaw(const DescriptorParams& p, const Layout& l, const SegmentView& s,
+double speedRaw(const DescriptorConfig& p, const Layout& l, const SegmentView& s,
                 const std::vector<double>& u) {
   double acc = 0;
   for (int t = 0; t < s.length; ++t) {
@@ -137,37 +136,20 @@ double speedRaw(const DescriptorParams& p, const Layout& l, const SegmentView& s
   return std::sqrt(acc);
 }
 
-Squash readSquash(const YAML::Node& n, const std::string& where) {
-  if (!n || !n["center"] || !n["scale"])
-    throw Error(msg("descriptors: ", where, " needs {center, scale}"));
-  Squash s{n["center"].as<double>(), n["scale"].as<double>()};
-  if (!(s.scale > 0)) throw Error(msg("descriptors: ", where, ".scale ", s.scale, " must be > 0"));
+Squash readSquash(const ConfigSection& section) {
+  Squash s{section.get<double>("center"), section.get<double>("scale")};
+  if (!(s.scale > 0)) section.fail("scale", "must be > 0");
   return s;
 }
 
-}  // namespace
-
-std::string defaultDescriptorConfig() {
-  return std::string(PREC_SOURCE_DIR) + "/config/descriptors.yaml";
-}
-
-DescriptorParams loadDescriptorParams(const std::string& yaml_path, const std::string& env) {
+DescriptorConfig envConfigFrom(const ConfigSection& e, const std::string& env, double eps) {
   layoutFor(env);  // rejects an unknown env by name
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml_path);
-  } catch (const std::exception& e) {
-    throw Error(msg("descriptors: cannot read ", yaml_path, ": ", e.what()));
-  }
-  const YAML::Node d = root["descriptors"];
-  if (!d || !d[env]) throw Error(msg("descriptors: ", yaml_path, " has no descriptors.", env));
-  const YAML::Node e = d[env];
-  DescriptorParams p;
+  DescriptorConfig p;
   p.env = env;
-  if (d["eps"]) p.eps = d["eps"].as<double>();
-  if (e["rate_tau"]) p.rate_tau = e["rate_tau"].as<double>();
-  if (e["target_speed"]) p.target_speed = e["target_speed"].as<double>();
+  p.eps = eps;
+  p.rate_tau = e.get<double>("rate_tau");
   const bool walker = isLocomotionWalker(env);
+  if (!walker) p.target_speed = e.get<double>("target_speed");
   const std::array<std::string, 3> keys =
       walker ? std::array<std::string, 3>{"energy", "posture", "gait"}
              : std::array<std::string, 3>{"posture", "direction", "speed"};
@@ -178,11 +160,29 @@ DescriptorParams loadDescriptorParams(const std::string& yaml_path, const std::s
                                        "target_speed_tracking"};
   for (int k = 0; k < 3; ++k) {
     p.names[k] = names[k];
-    p.squash[k] = readSquash(e[keys[k]], "descriptors." + env + "." + keys[k]);
+    p.squash[k] = readSquash(e.sub(keys[k]));
   }
-  if (!walker && !e["target_speed"])
-    throw Error(msg("descriptors: descriptors.", env, ".target_speed is missing"));
   return p;
+}
+
+}  // namespace
+
+DescriptorsConfig descriptorsConfigFrom(const ConfigSection& section) {
+  DescriptorsConfig c;
+  const double eps = section.get<double>("eps");
+  if (!(eps >= 0)) section.fail("eps", "must be >= 0");
+  for (const std::string& env : section.keys())
+    if (env != "eps") c.envs[env] = envConfigFrom(section.sub(env), env, eps);
+  section.rejectUnknown();
+  return c;
+}
+
+const DescriptorConfig& descriptorConfig(const DescriptorsConfig& config, const std::string& env) {
+  layoutFor(env);  // rejects an unknown env by name
+  const auto it = config.envs.find(env);
+  if (it == config.envs.end())
+    throw Error(msg("descriptors: no constants for env '", env, "' (descriptors.", env, ")"));
+  return it->second;
 }
 
 int forwardVelocityIndex(const std::string& env) {
@@ -205,7 +205,7 @@ std::vector<double> myopicWeights(int length, double lambda) {
   return u;
 }
 
-Eigen::Vector3d rawDescriptors(const DescriptorParams& p, const SegmentView& seg,
+Eigen::Vector3d rawDescriptors(const DescriptorConfig& p, const SegmentView& seg,
                                const std::vector<double>& u) {
   const Layout l = layoutFor(p.env);
   if (seg.length < 2) throw Error(msg("segment length ", seg.length, " must be at least 2"));
@@ -219,7 +219,7 @@ Eigen::Vector3d rawDescriptors(const DescriptorParams& p, const SegmentView& seg
   return {postureRaw(p, l, seg, u), directionRaw(l, seg, u), speedRaw(p, l, seg, u)};
 }
 
-Eigen::Vector3d squashRaw(const DescriptorParams& p, const Eigen::Vector3d& raw) {
+Eigen::Vector3d squashRaw(const DescriptorConfig& p, const Eigen::Vector3d& raw) {
   Eigen::Vector3d phi;
   for (int k = 0; k < 3; ++k) {
     const double g = std::log(p.eps + raw[k]);
@@ -228,12 +228,12 @@ Eigen::Vector3d squashRaw(const DescriptorParams& p, const Eigen::Vector3d& raw)
   return phi;
 }
 
-Eigen::Vector3d describe(const DescriptorParams& p, const SegmentView& seg,
+Eigen::Vector3d describe(const DescriptorConfig& p, const SegmentView& seg,
                          const std::vector<double>& u) {
   return squashRaw(p, rawDescriptors(p, seg, u));
 }
 
-Eigen::Vector3d describe(const DescriptorParams& p, const SegmentView& seg) {
+Eigen::Vector3d describe(const DescriptorConfig& p, const SegmentView& seg) {
   return describe(p, seg, uniformWeights(seg.length));
 }
 

@@ -16,6 +16,8 @@
 
 #include <Eigen/Core>
 
+#include "util/config.h"
+
 namespace prec::users {
 
 // One segment as stored in a pool: row-major T x obs_dim states and T x act_dim actions.
@@ -34,20 +36,24 @@ struct Squash {
   double scale = 1;
 };
 
-struct DescriptorParams {
+struct DescriptorConfig {
   std::string env;
   std::array<std::string, 3> names;
   std::array<Squash, 3> squash;
-  double eps = 1e-3;        // floor inside the log, keeps g finite for a perfect segment
-  double rate_tau = 0.1;    // s: pitch rate counts as tau * rate in postural stability
+  double eps = 0;           // floor inside the log, keeps g finite for a perfect segment
+  double rate_tau = 0;      // s: pitch rate counts as tau * rate in postural stability
   double target_speed = 0;  // m/s: halfcheetah, ant target-speed tracking
 };
 
-// Loads the descriptors: section of a YAML file (config/descriptors.yaml) for one env.
-// Throws prec::Error naming the env or key when missing.
-DescriptorParams loadDescriptorParams(const std::string& yaml_path, const std::string& env);
-// Default location: <source>/config/descriptors.yaml.
-std::string defaultDescriptorConfig();
+// The descriptors: section of config/descriptors.yaml: the shared eps and one entry per env.
+struct DescriptorsConfig {
+  std::map<std::string, DescriptorConfig> envs;
+};
+// Reads every env present (an unknown env name is an error); throws prec::Error naming the
+// key and the file when one is missing or malformed.
+DescriptorsConfig descriptorsConfigFrom(const ConfigSection& section);
+// The env's constants; throws naming the env when the file has none for it.
+const DescriptorConfig& descriptorConfig(const DescriptorsConfig& config, const std::string& env);
 
 // Index of the forward velocity vx in the env's observation (its root_velocity range).
 int forwardVelocityIndex(const std::string& env);
@@ -58,12 +64,12 @@ std::vector<double> myopicWeights(int length, double lambda);
 
 // The three raw "lower is better" statistics before the squash (for calibration).
 // Throws prec::Error naming the field when dims do not match the env or u has the wrong size.
-Eigen::Vector3d rawDescriptors(const DescriptorParams& p, const SegmentView& seg,
+Eigen::Vector3d rawDescriptors(const DescriptorConfig& p, const SegmentView& seg,
                                const std::vector<double>& u);
 // phi_e(tau) in [0,1]^3.
-Eigen::Vector3d describe(const DescriptorParams& p, const SegmentView& seg,
+Eigen::Vector3d describe(const DescriptorConfig& p, const SegmentView& seg,
                          const std::vector<double>& u);
-Eigen::Vector3d describe(const DescriptorParams& p, const SegmentView& seg);
-Eigen::Vector3d squashRaw(const DescriptorParams& p, const Eigen::Vector3d& raw);
+Eigen::Vector3d describe(const DescriptorConfig& p, const SegmentView& seg);
+Eigen::Vector3d squashRaw(const DescriptorConfig& p, const Eigen::Vector3d& raw);
 
 }  // namespace prec::users

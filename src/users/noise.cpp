@@ -2,41 +2,42 @@
 
 #include <cmath>
 
-#include <yaml-cpp/yaml.h>
-
 #include "users/labeler.h"
 #include "util/error.h"
 
 namespace prec::users {
 
-NoiseLevel loadNoiseLevel(const std::string& yaml_path, int level) {
+namespace {
+NoiseLevel levelFrom(const ConfigSection& l, int level) {
   NoiseLevel n;
-  if (level == 0) return n;
-  if (level != 1 && level != 2) throw Error(msg("noise level ", level, " is not one of 0, 1, 2"));
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml_path);
-  } catch (const std::exception& e) {
-    throw Error(msg("noise: cannot read ", yaml_path, ": ", e.what()));
-  }
-  const std::string key = "level" + std::to_string(level);
-  const YAML::Node l = root["noise"][key];
-  if (!l) throw Error(msg(yaml_path, " has no noise.", key));
   n.level = level;
-  for (const char* k : {"beta", "myopic", "mistake", "skip", "equal"})
-    if (!l[k]) throw Error(msg(yaml_path, ": noise.", key, ".", k, " is missing"));
-  n.beta = l["beta"].as<double>();
-  n.myopic = l["myopic"].as<double>();
-  n.mistake = l["mistake"].as<double>();
-  n.skip = l["skip"].as<double>();
-  n.equal = l["equal"].as<double>();
-  if (!(n.beta > 0)) throw Error(msg("noise.", key, ".beta ", n.beta, " must be > 0"));
-  if (!(n.myopic > 0 && n.myopic <= 1))
-    throw Error(msg("noise.", key, ".myopic ", n.myopic, " is not in (0, 1]"));
-  for (double p : {n.mistake, n.skip})
-    if (!(p >= 0 && p <= 1)) throw Error(msg("noise.", key, ": probability ", p, " not in [0, 1]"));
-  if (!(n.equal >= 0)) throw Error(msg("noise.", key, ".equal ", n.equal, " must be >= 0"));
+  n.beta = l.get<double>("beta");
+  n.myopic = l.get<double>("myopic");
+  n.mistake = l.get<double>("mistake");
+  n.skip = l.get<double>("skip");
+  n.equal = l.get<double>("equal");
+  if (!(n.beta > 0)) l.fail("beta", "must be > 0");
+  if (!(n.myopic > 0 && n.myopic <= 1)) l.fail("myopic", "is not in (0, 1]");
+  if (!(n.mistake >= 0 && n.mistake <= 1)) l.fail("mistake", "is not a probability in [0, 1]");
+  if (!(n.skip >= 0 && n.skip <= 1)) l.fail("skip", "is not a probability in [0, 1]");
+  if (!(n.equal >= 0)) l.fail("equal", "must be >= 0");
   return n;
+}
+}  // namespace
+
+NoiseConfig noiseConfigFrom(const ConfigSection& section) {
+  NoiseConfig c;
+  c.level1 = levelFrom(section.sub("level1"), 1);
+  c.level2 = levelFrom(section.sub("level2"), 2);
+  section.rejectUnknown();
+  return c;
+}
+
+NoiseLevel noiseLevel(const NoiseConfig& config, int level) {
+  if (level == 0) return NoiseLevel{};
+  if (level == 1) return config.level1;
+  if (level == 2) return config.level2;
+  throw Error(msg("noise level ", level, " is not one of 0, 1, 2"));
 }
 
 data::NoiseType drawNoiseType(const NoiseLevel& level, std::mt19937_64& rng) {

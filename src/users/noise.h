@@ -11,21 +11,30 @@
 #include <string>
 
 #include "data/label_io.h"
+#include "util/config.h"
 
 namespace prec::users {
 
+// One noise level's parameters. A default-constructed level is level 0, no noise (the
+// parameters of levels 1 and 2 live only in the noise: section of the run config).
 struct NoiseLevel {
   int level = 0;         // 0 = no noise
-  double beta = 1.0;     // stochastic inverse temperature
-  double myopic = 1.0;   // lambda_myo
+  double beta = 0;       // stochastic inverse temperature
+  double myopic = 1.0;   // lambda_myo; 1 weighs every step alike (level 0 has no myopia)
   double mistake = 0.0;  // eps
   double skip = 0.0;     // p_skip
   double equal = 0.0;    // delta
 };
 
-// Level 0 is noise-free; levels 1 and 2 come from the noise: section (level1, level2) of
-// paper.yaml. Throws prec::Error naming the level or key.
-NoiseLevel loadNoiseLevel(const std::string& yaml_path, int level);
+// The noise: section of a run config (config/paper.yaml): levels 1 and 2.
+struct NoiseConfig {
+  NoiseLevel level1;
+  NoiseLevel level2;
+};
+// Throws prec::Error naming the key and the file when one is missing or out of range.
+NoiseConfig noiseConfigFrom(const ConfigSection& section);
+// Level 0 (no noise), 1 or 2; throws naming the value otherwise.
+NoiseLevel noiseLevel(const NoiseConfig& config, int level);
 
 struct NoisyLabel {
   float value = 0;

@@ -34,7 +34,7 @@ ChangeCounts countChanges(const data::LabelSet& labels, const data::GroundTruth&
   return c;
 }
 
-ChangeCounts poolChangeRates(const data::Pool& pool, const UsersConfig& cfg, SampleSpec spec,
+ChangeCounts poolChangeRates(const data::Pool& pool, const UsersConfig& cfg, SampleConfig spec,
                              int seeds) {
   ChangeCounts total;
   for (const auto& dist : distNames()) {

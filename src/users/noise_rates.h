@@ -29,7 +29,7 @@ ChangeCounts countChanges(const data::LabelSet& labels, const data::GroundTruth&
 
 // Change counts of the paper protocol on one pool: every distribution in distNames(), seeds
 // 0..seeds-1, spec.users users with spec.labels_per_user labels each.
-ChangeCounts poolChangeRates(const data::Pool& pool, const UsersConfig& cfg, SampleSpec spec,
+ChangeCounts poolChangeRates(const data::Pool& pool, const UsersConfig& cfg, SampleConfig spec,
                              int seeds);
 
 }  // namespace prec::users

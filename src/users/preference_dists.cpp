@@ -3,8 +3,6 @@
 #include <cmath>
 #include <random>
 
-#include <yaml-cpp/yaml.h>
-
 #include "util/error.h"
 
 namespace prec::users {
@@ -16,19 +14,17 @@ Eigen::Vector3d dirichlet(const Eigen::Vector3d& alpha, std::mt19937_64& rng) {
   return g / g.sum();
 }
 
-std::vector<Eigen::Vector3d> readCentres(const YAML::Node& n, const std::string& key,
+std::vector<Eigen::Vector3d> readCentres(const ConfigSection& section, const std::string& key,
                                          std::size_t groups) {
-  if (!n || !n.IsSequence() || n.size() != groups)
-    throw Error(msg("preferences.", key, " must list ", groups, " centres"));
+  const auto rows = section.get<std::vector<std::vector<double>>>(key);
+  if (rows.size() != groups) section.fail(key, msg("must list ", groups, " centres"));
   std::vector<Eigen::Vector3d> out;
   for (std::size_t g = 0; g < groups; ++g) {
-    const auto v = n[g].as<std::vector<double>>();
-    if (v.size() != 3)
-      throw Error(msg("preferences.", key, "[", g, "] has ", v.size(), " entries"));
-    Eigen::Vector3d c(v[0], v[1], v[2]);
+    if (rows[g].size() != 3)
+      section.fail(key, msg("[", g, "] has ", rows[g].size(), " entries, not 3"));
+    Eigen::Vector3d c(rows[g][0], rows[g][1], rows[g][2]);
     if (c.minCoeff() <= 0 || std::abs(c.sum() - 1) > 1e-6)
-      throw Error(
-          msg("preferences.", key, "[", g, "] (sum ", c.sum(), ") is not in the open 2-simplex"));
+      section.fail(key, msg("[", g, "] (sum ", c.sum(), ") is not in the open 2-simplex"));
     out.push_back(c);
   }
   return out;
@@ -64,29 +60,20 @@ const std::vector<std::string>& distNames() {
   return kNames;
 }
 
-PreferenceParams loadPreferenceParams(const std::string& yaml_path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml_path);
-  } catch (const std::exception& e) {
-    throw Error(msg("preferences: cannot read ", yaml_path, ": ", e.what()));
-  }
-  const YAML::Node n = root["preferences"];
-  if (!n) throw Error(msg(yaml_path, " has no preferences: section"));
-  PreferenceParams p;
-  p.two_groups = readCentres(n["two_groups"], "two_groups", 2);
-  p.three_groups = readCentres(n["three_groups"], "three_groups", 3);
-  p.concentration = n["concentration"].as<double>(p.concentration);
-  p.edge_width = n["edge_width"].as<double>(p.edge_width);
-  if (!(p.concentration > 0))
-    throw Error(msg("preferences.concentration ", p.concentration, " must be > 0"));
-  if (!(p.edge_width >= 0 && p.edge_width < 1))
-    throw Error(msg("preferences.edge_width ", p.edge_width, " is not in [0, 1)"));
+PreferencesConfig preferencesConfigFrom(const ConfigSection& section) {
+  PreferencesConfig p;
+  p.two_groups = readCentres(section, "two_groups", 2);
+  p.three_groups = readCentres(section, "three_groups", 3);
+  p.concentration = section.get<double>("concentration");
+  p.edge_width = section.get<double>("edge_width");
+  section.rejectUnknown();
+  if (!(p.concentration > 0)) section.fail("concentration", "must be > 0");
+  if (!(p.edge_width >= 0 && p.edge_width < 1)) section.fail("edge_width", "is not in [0, 1)");
   return p;
 }
 
 Eigen::MatrixXd samplePreferences(const std::string& dist, int users, std::uint64_t seed,
-                                  const PreferenceParams& p) {
+                                  const PreferencesConfig& p) {
   if (users < 1) throw Error(msg("users ", users, " must be at least 1"));
   std::mt19937_64 rng(seed);
   if (dist == "two_groups") return groups(p.two_groups, users, p.concentration, rng);

@@ -12,22 +12,25 @@
 
 #include <Eigen/Core>
 
+#include "util/config.h"
+
 namespace prec::users {
 
-struct PreferenceParams {
+// The preferences: section of config/users.yaml.
+struct PreferencesConfig {
   std::vector<Eigen::Vector3d> two_groups;  // group centres, on the simplex
   std::vector<Eigen::Vector3d> three_groups;
-  double concentration = 50;  // Dirichlet concentration around a centre
-  double edge_width = 0.1;    // max weight of the third feature for edge
+  double concentration = 0;  // Dirichlet concentration around a centre
+  double edge_width = 0;     // max weight of the third feature for edge
 };
 
 const std::vector<std::string>& distNames();  // two_groups three_groups edge random
 
-// Reads the preferences: section; throws prec::Error naming the key when it is malformed.
-PreferenceParams loadPreferenceParams(const std::string& yaml_path);
+// Throws prec::Error naming the key and the file when one is missing or malformed.
+PreferencesConfig preferencesConfigFrom(const ConfigSection& section);
 
 // N x 3, each row on the simplex. Throws prec::Error naming the value for an unknown dist.
 Eigen::MatrixXd samplePreferences(const std::string& dist, int users, std::uint64_t seed,
-                                  const PreferenceParams& p);
+                                  const PreferencesConfig& p);
 
 }  // namespace prec::users

@@ -5,17 +5,12 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include <yaml-cpp/yaml.h>
-
 #include "users/labeler.h"
 #include "util/error.h"
+#include "util/rng.h"
 
 namespace prec::users {
 namespace {
-
-std::string configPath(const std::string& name) {
-  return std::string(PREC_SOURCE_DIR) + "/config/" + name;
-}
 
 std::string userId(int i, int users) {
   const int width = users > 1 ? static_cast<int>(std::to_string(users - 1).size()) : 1;
@@ -57,25 +52,37 @@ std::vector<std::int64_t> drawSegments(std::int64_t pool_segments, int m, std::m
 }  // namespace
 
 std::uint64_t streamSeed(std::uint64_t seed, std::uint64_t index) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (index + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
+  return splitMix64Draw(seed, index);
 }
 
-UsersConfig loadUsersConfig(const std::string& env, int noise_level,
-                            const std::string& descriptors_yaml, const std::string& users_yaml,
-                            const std::string& paper_yaml) {
-  UsersConfig c;
-  c.descriptors = loadDescriptorParams(descriptors_yaml, env);
-  c.preferences = loadPreferenceParams(users_yaml);
-  c.noise = loadNoiseLevel(paper_yaml, noise_level);
+DataConfig dataConfigFrom(const ConfigSection& section) {
+  DataConfig c;
+  c.users = section.get<int>("users");
+  c.labels_per_user = section.get<int>("labels_per_user");
+  c.eta = section.get<double>("eta");
+  section.rejectUnknown();
+  if (c.users < 1) section.fail("users", "must be at least 1");
+  if (c.labels_per_user < 1) section.fail("labels_per_user", "must be at least 1");
   return c;
 }
 
-UsersConfig loadUsersConfig(const std::string& env, int noise_level) {
-  return loadUsersConfig(env, noise_level, configPath("descriptors.yaml"), configPath("users.yaml"),
-                         configPath("paper.yaml"));
+SampleConfig sampleConfig(const DataConfig& data, const std::string& dist, std::uint64_t seed) {
+  SampleConfig s;
+  s.dist = dist;
+  s.users = data.users;
+  s.labels_per_user = data.labels_per_user;
+  s.seed = seed;
+  s.eta = data.eta;
+  return s;
+}
+
+UsersConfig usersConfigFor(const std::string& env, int noise_level, const Config& descriptors,
+                           const Config& users, const Config& run) {
+  UsersConfig c;
+  c.descriptors = descriptorConfig(descriptorsConfigFrom(descriptors.section("descriptors")), env);
+  c.preferences = preferencesConfigFrom(users.section("preferences"));
+  c.noise = noiseLevel(noiseConfigFrom(run.section("noise")), noise_level);
+  return c;
 }
 
 SegmentView segmentView(const data::Pool& pool, std::int64_t j) {
@@ -86,7 +93,8 @@ SegmentView segmentView(const data::Pool& pool, std::int64_t j) {
   return {pool.obs(s), pool.act(s), pool.segment_length, pool.obs_dim, pool.act_dim};
 }
 
-SampledLabels sampleUsers(const SampleSpec& spec, const data::Pool& pool, const UsersConfig& cfg) {
+SampledLabels sampleUsers(const SampleConfig& spec, const data::Pool& pool,
+                          const UsersConfig& cfg) {
   if (pool.env != cfg.descriptors.env)
     throw Error(
         msg("pool env '", pool.env, "' is not the descriptors' env '", cfg.descriptors.env, "'"));

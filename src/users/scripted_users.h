@@ -13,28 +13,37 @@
 
 namespace prec::users {
 
-struct SampleSpec {
-  std::string dist = "three_groups";
-  int users = 30;
-  int labels_per_user = 50;
+// The data: section of a run config (config/paper.yaml): how many scripted users label how
+// many segments each, and the label threshold eta.
+struct DataConfig {
+  int users = 0;
+  int labels_per_user = 0;
+  double eta = 0;
+};
+DataConfig dataConfigFrom(const ConfigSection& section);
+
+// One sampling run.
+struct SampleConfig {
+  std::string dist;  // two_groups | three_groups | edge | random
+  int users = 0;
+  int labels_per_user = 0;
   std::uint64_t seed = 0;
-  double eta = 0.5;
+  double eta = 0;
   std::string pool_path;  // recorded in the file's metadata
 };
+SampleConfig sampleConfig(const DataConfig& data, const std::string& dist, std::uint64_t seed);
 
 struct UsersConfig {
-  DescriptorParams descriptors;
-  PreferenceParams preferences;
+  DescriptorConfig descriptors;
+  PreferencesConfig preferences;
   NoiseLevel noise;
 };
 
-// Loads the three parts for one env and noise level from the given files
-// (config/descriptors.yaml, config/users.yaml, config/paper.yaml).
-UsersConfig loadUsersConfig(const std::string& env, int noise_level,
-                            const std::string& descriptors_yaml, const std::string& users_yaml,
-                            const std::string& paper_yaml);
-// The same from the source tree's config/ folder.
-UsersConfig loadUsersConfig(const std::string& env, int noise_level);
+// The scripted-user model for one env and noise level, from its three files: the descriptor
+// constants (config/descriptors.yaml), the preference distributions (config/users.yaml) and
+// the noise levels of the run config (its noise: section).
+UsersConfig usersConfigFor(const std::string& env, int noise_level, const Config& descriptors,
+                           const Config& users, const Config& run);
 
 struct SampledLabels {
   data::LabelSet labels;
@@ -44,7 +53,7 @@ struct SampledLabels {
 // User i is "user<i>" (zero-padded). Each user draws labels_per_user distinct segments of
 // the pool with its own stream seeded from (seed, i); throws prec::Error naming the value
 // when the pool has fewer segments or the pool's env differs from the descriptors' env.
-SampledLabels sampleUsers(const SampleSpec& spec, const data::Pool& pool, const UsersConfig& cfg);
+SampledLabels sampleUsers(const SampleConfig& spec, const data::Pool& pool, const UsersConfig& cfg);
 
 // The segment row j of a pool as a descriptor view.
 SegmentView segmentView(const data::Pool& pool, std::int64_t j);

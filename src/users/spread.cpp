@@ -36,7 +36,7 @@ double percentile(std::vector<double> values, double q) {
   return values[lo] + (pos - lo) * (values[hi] - values[lo]);
 }
 
-Eigen::MatrixXd describePool(const data::Pool& pool, const DescriptorParams& p) {
+Eigen::MatrixXd describePool(const data::Pool& pool, const DescriptorConfig& p) {
   const auto n = static_cast<std::int64_t>(pool.segment_starts.size());
   Eigen::MatrixXd phi(n, 3);
   const std::vector<double> u = uniformWeights(pool.segment_length);
@@ -86,7 +86,7 @@ SpreadStats spreadOf(const Eigen::MatrixXd& phi, const std::array<std::string, 3
   return s;
 }
 
-SpreadStats describeSpread(const data::Pool& pool, const DescriptorParams& p,
+SpreadStats describeSpread(const data::Pool& pool, const DescriptorConfig& p,
                            const SpreadThresholds& t) {
   return spreadOf(describePool(pool, p), p.names, t);
 }
@@ -108,7 +108,7 @@ std::string formatSpread(const SpreadStats& s) {
   return o.str();
 }
 
-DescriptorParams calibrate(const data::Pool& pool, DescriptorParams p, double speed_quantile) {
+DescriptorConfig calibrate(const data::Pool& pool, DescriptorConfig p, double speed_quantile) {
   const auto n = static_cast<std::int64_t>(pool.segment_starts.size());
   if (n < 20) throw Error(msg("calibration needs at least 20 segments, the pool has ", n));
   if (robots::robotInfo(p.env).descriptor_family == robots::DescriptorFamily::kHeading) {
@@ -141,7 +141,7 @@ data::Pool everyOtherSegment(const data::Pool& pool, int parity) {
   return half;
 }
 
-std::string formatCalibration(const DescriptorParams& p) {
+std::string formatCalibration(const DescriptorConfig& p) {
   const bool walker = robots::robotInfo(p.env).descriptor_family == robots::DescriptorFamily::kGait;
   const char* keys_w[3] = {"energy", "posture", "gait"};
   const char* keys_c[3] = {"posture", "direction", "speed"};

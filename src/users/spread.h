@@ -28,12 +28,12 @@ struct SpreadStats {
 };
 
 // phi of every segment of the pool (uniform step weights): segments x 3.
-Eigen::MatrixXd describePool(const data::Pool& pool, const DescriptorParams& p);
+Eigen::MatrixXd describePool(const data::Pool& pool, const DescriptorConfig& p);
 // Percentile with linear interpolation between order statistics (numpy's default).
 double percentile(std::vector<double> values, double q);
 SpreadStats spreadOf(const Eigen::MatrixXd& phi, const std::array<std::string, 3>& names,
                      const SpreadThresholds& t = {});
-SpreadStats describeSpread(const data::Pool& pool, const DescriptorParams& p,
+SpreadStats describeSpread(const data::Pool& pool, const DescriptorConfig& p,
                            const SpreadThresholds& t = {});
 // A readable table of the stats and the verdict.
 std::string formatSpread(const SpreadStats& s);
@@ -42,11 +42,11 @@ std::string formatSpread(const SpreadStats& s);
 // and scale = (p95(g) - p05(g)) / (2 ln 9), so those percentiles map to 0.9 and 0.1. For
 // halfcheetah and ant the target speed is first set to the given quantile of segment mean forward
 // speed.
-DescriptorParams calibrate(const data::Pool& pool, DescriptorParams p, double speed_quantile);
+DescriptorConfig calibrate(const data::Pool& pool, DescriptorConfig p, double speed_quantile);
 // The pool with every other segment only (parity 0: rows 0, 2, 4...; 1: rows 1, 3...), for
 // checking calibration on segments it was not fitted on.
 data::Pool everyOtherSegment(const data::Pool& pool, int parity);
 // The YAML text of one env's entry, for config/descriptors.yaml.
-std::string formatCalibration(const DescriptorParams& p);
+std::string formatCalibration(const DescriptorConfig& p);
 
 }  // namespace prec::users

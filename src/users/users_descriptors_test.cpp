@@ -31,7 +31,7 @@ TEST(UsersDescriptors, WeightsAreNormalisedAndMyopicFavoursTheEnd) {
 // alternating joint rates +-2: diffs^2 = 16, variance 4, gait raw 16 / 8 = 2 -> 1/3.
 TEST(UsersDescriptors, HopperHandComputedSegment) {
   const HopperSegment seg(0.25, 0.5, 2.0);
-  const DescriptorParams p = unitParams("hopper");
+  const DescriptorConfig p = unitParams("hopper");
   const Eigen::Vector3d raw = rawDescriptors(p, seg.view(), uniformWeights(50));
   EXPECT_NEAR(raw[0], 1.0, 1e-6);
   EXPECT_NEAR(raw[1], 0.25, 1e-6);
@@ -45,7 +45,7 @@ TEST(UsersDescriptors, HopperHandComputedSegment) {
 TEST(UsersDescriptors, PitchRateCountsWithTimeConstant) {
   HopperSegment seg(0.0, 0.5, 2.0);
   for (int t = 0; t < seg.length; ++t) seg.obs[t * 11 + 7] = 3.0f;  // pitch rate 3 rad/s
-  const DescriptorParams p = unitParams("hopper");
+  const DescriptorConfig p = unitParams("hopper");
   EXPECT_NEAR(rawDescriptors(p, seg.view(), uniformWeights(50))[1], 0.1 * 3.0, 1e-6);
 }
 
@@ -54,7 +54,7 @@ TEST(UsersDescriptors, SmoothJointMotionIsMoreRegularThanJitter) {
   for (int t = 0; t < smooth.length; ++t)
     for (int j = 0; j < 3; ++j)
       smooth.obs[t * 11 + 8 + j] = static_cast<float>(2.0 * std::sin(2 * M_PI * t / 40.0));
-  const DescriptorParams p = unitParams("hopper");
+  const DescriptorConfig p = unitParams("hopper");
   const Eigen::Vector3d phi_smooth = describe(p, smooth.view());
   const Eigen::Vector3d phi_jitter = describe(p, HopperSegment(0.0, 0.5, 2.0).view());
   EXPECT_GT(phi_smooth[2], 0.9);
@@ -62,7 +62,7 @@ TEST(UsersDescriptors, SmoothJointMotionIsMoreRegularThanJitter) {
 }
 
 TEST(UsersDescriptors, MoreEffortIsLessEfficient) {
-  const DescriptorParams p = unitParams("hopper");
+  const DescriptorConfig p = unitParams("hopper");
   EXPECT_GT(describe(p, HopperSegment(0.0, 0.1, 2.0).view())[0],
             describe(p, HopperSegment(0.0, 0.9, 2.0).view())[0]);
 }
@@ -71,7 +71,7 @@ TEST(UsersDescriptors, MoreEffortIsLessEfficient) {
 TEST(UsersDescriptors, MyopicWeightsEmphasiseTheEnd) {
   HopperSegment seg(0.0, 0.5, 2.0);
   for (int t = 25; t < 50; ++t) seg.obs[t * 11 + 1] = 0.4f;
-  const DescriptorParams p = unitParams("hopper");
+  const DescriptorConfig p = unitParams("hopper");
   const double uniform = rawDescriptors(p, seg.view(), uniformWeights(50))[1];
   const double myopic = rawDescriptors(p, seg.view(), myopicWeights(50, 0.85))[1];
   EXPECT_NEAR(uniform, std::sqrt(0.5 * 0.4f * 0.4f), 1e-6);
@@ -81,7 +81,7 @@ TEST(UsersDescriptors, MyopicWeightsEmphasiseTheEnd) {
 // Cheetah: constant forward motion is fully consistent; back-and-forth is not. Speed at the
 // target tracks perfectly.
 TEST(UsersDescriptors, CheetahDirectionAndSpeed) {
-  DescriptorParams p = unitParams("halfcheetah");
+  DescriptorConfig p = unitParams("halfcheetah");
   p.target_speed = 2.0;
   const int T = 50, D = 17;
   std::vector<float> obs(T * D, 0.0f), act(T * 6, 0.0f);
@@ -98,8 +98,8 @@ TEST(UsersDescriptors, CheetahDirectionAndSpeed) {
 
 // Ant: tilt from the quaternion. A rotation of 0.3 rad about x: w = cos .15, x = sin .15.
 TEST(UsersDescriptors, AntTiltFromQuaternion) {
-  const DescriptorParams p = [] {
-    DescriptorParams q = unitParams("ant");
+  const DescriptorConfig p = [] {
+    DescriptorConfig q = unitParams("ant");
     q.target_speed = 1.0;
     return q;
   }();
@@ -121,7 +121,7 @@ TEST(UsersDescriptors, AlwaysInUnitCubeOnWildSegments) {
   std::mt19937_64 rng(3);
   std::normal_distribution<float> big(0.0f, 30.0f);
   for (const char* env : {"hopper", "walker2d", "halfcheetah", "ant"}) {
-    DescriptorParams p = unitParams(env);
+    DescriptorConfig p = unitParams(env);
     p.eps = 1e-3;
     p.target_speed = 1.0;
     const int D = std::string(env) == "hopper" ? 11 : std::string(env) == "ant" ? 27 : 17;
@@ -154,16 +154,29 @@ TEST(UsersDescriptors, WrongDimsNameTheField) {
 }
 
 TEST(UsersDescriptors, RepositoryConfigLoadsForEveryEnv) {
+  const DescriptorsConfig repo =
+      descriptorsConfigFrom(testing::repoConfig("descriptors.yaml").section("descriptors"));
   for (const char* env : {"hopper", "walker2d", "halfcheetah", "ant"}) {
-    const DescriptorParams p = loadDescriptorParams(defaultDescriptorConfig(), env);
+    const DescriptorConfig p = descriptorConfig(repo, env);
     EXPECT_EQ(p.env, env);
     for (const auto& s : p.squash) EXPECT_GT(s.scale, 0);
   }
-  EXPECT_THROW(loadDescriptorParams(defaultDescriptorConfig(), "humanoid"), Error);
+  EXPECT_THROW(descriptorConfig(repo, "humanoid"), Error);
+  // A key no loader reads is an error naming it (a typo cannot fall back silently).
+  const Config typo = Config::parse(
+      "descriptors: {eps: 0.001, hopper: {rate_tau: 0.03, energy: {center: 0, scale: 1},"
+      " posture: {center: 0, scale: 1}, gait: {center: 0, scale: 1}, gaitt: 1}}",
+      "inline");
+  try {
+    descriptorsConfigFrom(typo.section("descriptors"));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "config inline: unknown key descriptors.hopper.gaitt (a typo?)");
+  }
 }
 
 TEST(UsersDescriptors, PlanarPitchIsWrapped) {
-  const DescriptorParams p = unitParams("hopper");
+  const DescriptorConfig p = unitParams("hopper");
   const HopperSegment turned(0.25 + 2 * M_PI, 0.5, 2.0);  // a full turn over is upright again
   EXPECT_NEAR(rawDescriptors(p, turned.view(), uniformWeights(50))[1], 0.25, 1e-5);
 }

@@ -36,12 +36,12 @@ Synthetic synthetic(std::uint64_t seed) {
   return x;
 }
 
-NoiseLevel level1() {
-  return loadNoiseLevel(std::string(PREC_SOURCE_DIR) + "/config/paper.yaml", 1);
+NoiseConfig paperNoise() {
+  return noiseConfigFrom(
+      Config::load(std::string(PREC_TEST_ROOT) + "/config/paper.yaml").section("noise"));
 }
-NoiseLevel level2() {
-  return loadNoiseLevel(std::string(PREC_SOURCE_DIR) + "/config/paper.yaml", 2);
-}
+NoiseLevel level1() { return noiseLevel(paperNoise(), 1); }
+NoiseLevel level2() { return noiseLevel(paperNoise(), 2); }
 
 // Runs one type over the synthetic labels; returns realised change share and compares it to
 // the analytic per-label change probability p(s, s_myopic).
@@ -80,7 +80,15 @@ TEST(UsersNoise, PaperLevelsLoad) {
   EXPECT_EQ(b.mistake, 0.20);
   EXPECT_EQ(b.skip, 0.25);
   EXPECT_EQ(b.equal, 0.20);
-  EXPECT_THROW(loadNoiseLevel(std::string(PREC_SOURCE_DIR) + "/config/paper.yaml", 3), Error);
+  EXPECT_THROW(noiseLevel(paperNoise(), 3), Error);
+  // Every key of a level is required, named with the file when missing.
+  try {
+    noiseConfigFrom(Config::parse("noise: {level1: {beta: 1}, level2: {}}", "inline")
+                        .section("noise"));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "config inline: noise.level1.myopic: missing");
+  }
 }
 
 TEST(UsersNoise, StochasticFollowsSigmoid) {

@@ -29,7 +29,7 @@ Eigen::Vector3d handPhi(int k) {
 }
 
 UsersConfig handConfig(int noise_level) {
-  UsersConfig c = loadUsersConfig("hopper", noise_level);
+  UsersConfig c = testing::repoUsersConfig("hopper", noise_level);
   c.descriptors = testing::unitParams("hopper");
   return c;
 }
@@ -46,7 +46,7 @@ TEST(UsersLabeler, ScoreAndThresholdOnHandComputedSegment) {
 
 TEST(UsersSampling, CleanLabelsMatchHandComputedScores) {
   const data::Pool pool = testing::hopperPool(handSegments(20));
-  SampleSpec spec;
+  SampleConfig spec = testing::paperSample();
   spec.users = 8;
   spec.labels_per_user = 10;
   spec.seed = 3;
@@ -68,7 +68,7 @@ TEST(UsersSampling, CleanLabelsMatchHandComputedScores) {
 
 TEST(UsersSampling, EachUserLabelsMDistinctSegmentsAndUsersDiffer) {
   const data::Pool pool = testing::hopperPool(handSegments(40));
-  SampleSpec spec;
+  SampleConfig spec = testing::paperSample();
   spec.users = 6;
   spec.labels_per_user = 15;
   const SampledLabels out = sampleUsers(spec, pool, handConfig(1));
@@ -87,7 +87,7 @@ TEST(UsersSampling, EachUserLabelsMDistinctSegmentsAndUsersDiffer) {
 
 TEST(UsersSampling, SameSeedGivesIdenticalFiles) {
   const data::Pool pool = testing::hopperPool(handSegments(30));
-  SampleSpec spec;
+  SampleConfig spec = testing::paperSample();
   spec.users = 5;
   spec.labels_per_user = 12;
   spec.seed = 77;
@@ -115,8 +115,8 @@ TEST(UsersSampling, SameSeedGivesIdenticalFiles) {
 }
 
 TEST(UsersPreferences, EveryDistIsOnTheSimplexAndSeeded) {
-  const PreferenceParams p =
-      loadPreferenceParams(std::string(PREC_SOURCE_DIR) + "/config/users.yaml");
+  const PreferencesConfig p =
+      preferencesConfigFrom(testing::repoConfig("users.yaml").section("preferences"));
   for (const auto& dist : distNames()) {
     const Eigen::MatrixXd w = samplePreferences(dist, 300, 4, p);
     for (int i = 0; i < w.rows(); ++i) {
@@ -130,8 +130,8 @@ TEST(UsersPreferences, EveryDistIsOnTheSimplexAndSeeded) {
 }
 
 TEST(UsersPreferences, ShapesBehaveAsDocumented) {
-  const PreferenceParams p =
-      loadPreferenceParams(std::string(PREC_SOURCE_DIR) + "/config/users.yaml");
+  const PreferencesConfig p =
+      preferencesConfigFrom(testing::repoConfig("users.yaml").section("preferences"));
   const int n = 600;
   // groups: users i mod G sit around their centre (Dirichlet mean is the centre).
   const Eigen::MatrixXd g3 = samplePreferences("three_groups", n, 1, p);

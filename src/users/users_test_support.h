@@ -1,12 +1,29 @@
 #pragma once
 // Hand-made segments for the users tests: every per-step quantity is set so that the raw
 // descriptors are known in closed form.
+#include <string>
 #include <vector>
 
 #include "data/pool.h"
 #include "users/descriptors.h"
+#include "users/scripted_users.h"
+#include "util/config.h"
 
 namespace prec::users::testing {
+
+// A file of the repository's config/ (found through the test-only PREC_TEST_ROOT).
+inline Config repoConfig(const std::string& name) {
+  return Config::load(std::string(PREC_TEST_ROOT) + "/config/" + name);
+}
+// The scripted-user model of config/ for one env and noise level (paper.yaml's noise).
+inline UsersConfig repoUsersConfig(const std::string& env, int noise_level) {
+  return usersConfigFor(env, noise_level, repoConfig("descriptors.yaml"), repoConfig("users.yaml"),
+                        repoConfig("paper.yaml"));
+}
+// paper.yaml's data: section for three_groups with seed 0.
+inline SampleConfig paperSample() {
+  return sampleConfig(dataConfigFrom(repoConfig("paper.yaml").section("data")), "three_groups", 0);
+}
 
 // Hopper segment: constant pitch, every action entry `a`, every joint rate alternating
 // +qd, -qd (so energy raw = |a qd|, posture raw = |pitch|, gait raw = 2).
@@ -24,8 +41,8 @@ struct HopperSegment {
 };
 
 // phi_k = 1 / (1 + raw_k): center 0, scale 1, eps 0.
-inline DescriptorParams unitParams(const std::string& env) {
-  DescriptorParams p;
+inline DescriptorConfig unitParams(const std::string& env) {
+  DescriptorConfig p;
   p.env = env;
   p.eps = 0;
   p.rate_tau = 0.1;

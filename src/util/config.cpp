@@ -8,7 +8,7 @@ struct Config::State {
   YAML::Node root{YAML::NodeType::Map};
   std::string path;
   std::map<std::string, std::string> origin;  // dotted path -> the file that set it
-  std::set<std::string> read;                  // dotted paths a loader asked for
+  std::set<std::string> read;                 // dotted paths a loader asked for
 
   // The file a dotted path came from: the longest recorded prefix's.
   std::string originOf(const std::string& dotted) const {
@@ -136,7 +136,13 @@ ConfigSection Config::section(const std::string& name) const {
   return ConfigSection(state_, name, node);
 }
 
-const std::string& Config::path() const { return state_->path; }
+ConfigSection Config::root() const {
+  return ConfigSection(state_, "", state_->root);
+}
+
+const std::string& Config::path() const {
+  return state_->path;
+}
 
 std::vector<std::pair<std::string, std::string>> Config::unreadKeys() const {
   std::vector<std::string> all;
@@ -146,8 +152,6 @@ std::vector<std::pair<std::string, std::string>> Config::unreadKeys() const {
     if (p != "base" && !state_->covered(p)) out.emplace_back(p, state_->originOf(p));
   return out;
 }
-
-YAML::Node loadMergedConfig(const std::string& path) { return Config::load(path).state_->root; }
 
 std::string Config::dump() const {
   YAML::Emitter e;
@@ -159,7 +163,9 @@ ConfigSection::ConfigSection(std::shared_ptr<Config::State> state, std::string n
                              YAML::Node node)
     : state_(std::move(state)), name_(std::move(name)), node_(std::move(node)) {}
 
-bool ConfigSection::has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+bool ConfigSection::has(const std::string& key) const {
+  return static_cast<bool>(node_[key]);
+}
 
 ConfigSection ConfigSection::sub(const std::string& key) const {
   const YAML::Node node = node_[key];
@@ -192,7 +198,9 @@ void ConfigSection::fail(const std::string& key, const std::string& why) const {
   throw Error(msg("config ", origin(key), ": ", path(key), ": ", value, why));
 }
 
-void ConfigSection::markRead(const std::string& key) const { state_->read.insert(path(key)); }
+void ConfigSection::markRead(const std::string& key) const {
+  state_->read.insert(path(key));
+}
 
 std::string ConfigSection::typeError(const std::string& key, const char* type) const {
   YAML::Emitter e;

@@ -40,6 +40,9 @@ class Config {
   bool hasSection(const std::string& name) const;
   // Throws naming the section and the file when it is absent.
   ConfigSection section(const std::string& name) const;
+  // The whole file as one section, for flat files whose keys sit at the top level (a node's
+  // private parameters); its keys are named without a prefix.
+  ConfigSection root() const;
   const std::string& path() const;  // the file given to load() (or the origin)
 
   // Leaves (dotted paths) no loader has read, each with the file it came from.
@@ -49,7 +52,6 @@ class Config {
 
  private:
   friend class ConfigSection;
-  friend YAML::Node loadMergedConfig(const std::string& path);
   struct State;
   std::shared_ptr<State> state_;
 };
@@ -77,7 +79,7 @@ class ConfigSection {
  private:
   friend class Config;
   ConfigSection(std::shared_ptr<Config::State> state, std::string name, YAML::Node node);
-  std::string path(const std::string& key) const { return name_ + "." + key; }
+  std::string path(const std::string& key) const { return name_.empty() ? key : name_ + "." + key; }
   void markRead(const std::string& key) const;
   std::string typeError(const std::string& key, const char* type) const;
   std::shared_ptr<Config::State> state_;
@@ -88,15 +90,24 @@ class ConfigSection {
 // Names a type in errors ("an integer", "a list of numbers").
 template <typename T>
 const char* configTypeName() {
-  if constexpr (std::is_same_v<T, bool>) return "true or false";
-  else if constexpr (std::is_integral_v<T> && std::is_unsigned_v<T>) return "a non-negative integer";
-  else if constexpr (std::is_integral_v<T>) return "an integer";
-  else if constexpr (std::is_floating_point_v<T>) return "a number";
-  else if constexpr (std::is_same_v<T, std::string>) return "a string";
-  else if constexpr (std::is_same_v<T, std::vector<int>>) return "a list of integers";
-  else if constexpr (std::is_same_v<T, std::vector<double>>) return "a list of numbers";
-  else if constexpr (std::is_same_v<T, std::vector<std::string>>) return "a list of strings";
-  else return "the expected type";
+  if constexpr (std::is_same_v<T, bool>)
+    return "true or false";
+  else if constexpr (std::is_integral_v<T> && std::is_unsigned_v<T>)
+    return "a non-negative integer";
+  else if constexpr (std::is_integral_v<T>)
+    return "an integer";
+  else if constexpr (std::is_floating_point_v<T>)
+    return "a number";
+  else if constexpr (std::is_same_v<T, std::string>)
+    return "a string";
+  else if constexpr (std::is_same_v<T, std::vector<int>>)
+    return "a list of integers";
+  else if constexpr (std::is_same_v<T, std::vector<double>>)
+    return "a list of numbers";
+  else if constexpr (std::is_same_v<T, std::vector<std::string>>)
+    return "a list of strings";
+  else
+    return "the expected type";
 }
 
 template <typename T>
@@ -110,9 +121,5 @@ T ConfigSection::get(const std::string& key) const {
     throw Error(typeError(key, configTypeName<T>()));
   }
 }
-
-// The merged tree of a file, without key tracking. Transitional: every reader moves to
-// Config + typed loaders, then this goes.
-YAML::Node loadMergedConfig(const std::string& path);
 
 }  // namespace prec

@@ -49,7 +49,7 @@ EpisodeOutcome policyEpisode(Env& env, const LinearPolicy& p, std::uint64_t seed
 }
 
 TrainingEpisode runTrainingEpisode(Env& env, const LinearPolicy& p, std::uint64_t seed,
-                                   const ArsSettings& s) {
+                                   const ArsConfig& s) {
   TrainingEpisode e;
   e.obs.sum = Eigen::VectorXd::Zero(env.obsDim());
   e.obs.sq = Eigen::VectorXd::Zero(env.obsDim());
@@ -65,12 +65,31 @@ TrainingEpisode runTrainingEpisode(Env& env, const LinearPolicy& p, std::uint64_
 
 }  // namespace
 
+ArsConfig arsConfigFrom(const ConfigSection& section) {
+  ArsConfig c;
+  c.iterations = section.get<int>("iterations");
+  c.directions = section.get<int>("directions");
+  c.top = section.get<int>("top");
+  c.step = section.get<double>("step");
+  c.noise = section.get<double>("noise");
+  c.reward_shift = section.get<double>("reward_shift");
+  c.max_steps = section.get<int>("max_steps");
+  section.rejectUnknown();
+  if (c.iterations < 1) section.fail("iterations", "is not >= 1");
+  if (c.directions < 1) section.fail("directions", "is not >= 1");
+  if (c.top < 1 || c.top > c.directions) section.fail("top", "is not in 1..directions");
+  if (!(c.step > 0)) section.fail("step", "is not > 0");
+  if (!(c.noise > 0)) section.fail("noise", "is not > 0");
+  if (c.max_steps < 1) section.fail("max_steps", "is not >= 1");
+  return c;
+}
+
 EpisodeOutcome runPolicyEpisode(Env& env, const LinearPolicy& p, std::uint64_t seed,
                                 int max_steps) {
   return policyEpisode(env, p, seed, max_steps, [](const Eigen::VectorXd&, double) {});
 }
 
-void checkArsSettings(const ArsSettings& s) {
+void checkArsSettings(const ArsConfig& s) {
   auto need = [](bool ok, const char* field, double v, const char* rule) {
     if (!ok) throw Error(msg("ARS setting '", field, "' is ", v, ": ", rule));
   };
@@ -87,7 +106,7 @@ void checkArsSettings(const ArsSettings& s) {
 }
 
 LinearPolicy trainArs(
-    const std::string& env_name, const ArsSettings& s,
+    const std::string& env_name, const ArsConfig& s,
     const std::function<void(const ArsReport&, const LinearPolicy&)>& on_iteration) {
   checkArsSettings(s);
   RolloutWorkers workers(s.threads);

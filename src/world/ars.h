@@ -10,25 +10,30 @@
 #include <functional>
 #include <string>
 
+#include "util/config.h"
 #include "world/env.h"
 #include "world/linear_policy.h"
 
 namespace prec::world {
 
-struct ArsSettings {
-  int iterations = 100;
-  int directions = 8;       // N
-  int top = 4;              // b <= N
-  double step = 0.02;       // alpha
-  double noise = 0.03;      // nu
+// An env's section of config/priors.yaml (every key required), then the run's own settings.
+struct ArsConfig {
+  int iterations = 0;
+  int directions = 0;       // N
+  int top = 0;              // b <= N
+  double step = 0;          // alpha
+  double noise = 0;         // nu
   double reward_shift = 0;  // subtracted from every step's reward in training (ARS removes
                             // the alive bonus, which otherwise rewards standing still)
-  int max_steps = 1000;     // episode cap
-  int eval_every = 10;      // iterations between noise-free evaluations (0: never)
+  int max_steps = 0;        // episode cap
+  // Set by the caller (`prec prior train` flags), not by the file:
+  int eval_every = 0;  // iterations between noise-free evaluations (0: never)
   int eval_episodes = 3;
-  int threads = 2;
+  int threads = 1;
   std::uint64_t seed = 0;
 };
+// Throws prec::Error naming the key and the file when one is missing or out of range.
+ArsConfig arsConfigFrom(const ConfigSection& section);
 
 struct ArsReport {
   int iteration = 0;          // 1-based, after the update
@@ -40,11 +45,11 @@ struct ArsReport {
 };
 
 // Throws prec::Error naming the setting when one is out of range.
-void checkArsSettings(const ArsSettings& s);
+void checkArsSettings(const ArsConfig& s);
 
 // on_iteration (may be empty) sees every iteration's report and the updated policy.
 LinearPolicy trainArs(
-    const std::string& env, const ArsSettings& s,
+    const std::string& env, const ArsConfig& s,
     const std::function<void(const ArsReport&, const LinearPolicy&)>& on_iteration);
 
 struct EpisodeOutcome {

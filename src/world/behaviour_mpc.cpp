@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <nlohmann/json.hpp>
+
 #include "util/error.h"
 
 namespace prec::world {
@@ -18,7 +20,7 @@ std::unique_ptr<LinearPolicy> loadPrior(const Env& env, const std::string& path)
 }
 }  // namespace
 
-MpcBehaviour::MpcBehaviour(const Env& env, const MpcBehaviourSettings& settings)
+MpcBehaviour::MpcBehaviour(const Env& env, const MpcBehaviourConfig& settings)
     : env_(env.name()),
       settings_(settings),
       prior_(loadPrior(env, settings.prior)),
@@ -56,8 +58,11 @@ Eigen::VectorXd MpcBehaviour::act(Env& env) {
 
 std::string MpcBehaviour::episodeStyle() const {
   const TaskStyle& s = task_->style();
-  return msg("{\"target_speed\":", s.target_speed, ",\"lean\":", s.lean,
-             ",\"ctrl_scale\":", s.ctrl_scale, ",\"smooth_scale\":", s.smooth_scale, "}");
+  return nlohmann::ordered_json{{"target_speed", s.target_speed},
+                                {"lean", s.lean},
+                                {"ctrl_scale", s.ctrl_scale},
+                                {"smooth_scale", s.smooth_scale}}
+      .dump();
 }
 
 }  // namespace prec::world

@@ -20,7 +20,7 @@ struct Range {
   double hi = 0;
 };
 
-struct MpcBehaviourSettings {
+struct MpcBehaviourConfig {
   PlannerSettings planner;
   TaskWeights weights;
   double target_height = 0;
@@ -34,7 +34,7 @@ struct MpcBehaviourSettings {
 
 class MpcBehaviour : public Behaviour {
  public:
-  MpcBehaviour(const Env& env, const MpcBehaviourSettings& settings);
+  MpcBehaviour(const Env& env, const MpcBehaviourConfig& settings);
   void beginEpisode(std::uint64_t seed) override;
   Eigen::VectorXd act(Env& env) override;
   std::string episodeStyle() const override;
@@ -42,7 +42,7 @@ class MpcBehaviour : public Behaviour {
 
  private:
   std::string env_;
-  MpcBehaviourSettings settings_;
+  MpcBehaviourConfig settings_;
   std::unique_ptr<LinearPolicy> prior_;  // before planner_, which points at it
   MppiPlanner planner_;
   std::unique_ptr<PlannerTask> task_;

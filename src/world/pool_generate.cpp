@@ -1,124 +1,160 @@
 #include "world/pool_generate.h"
 
-#include <yaml-cpp/yaml.h>
-
+#include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <sstream>
 
 #include "util/error.h"
+#include "util/rng.h"
 #include "world/behaviour_random.h"
 
 namespace prec::world {
 
+namespace fs = std::filesystem;
+
 namespace {
 
-// SplitMix64: decorrelates the per-episode seeds derived from (pool seed, tier, episode).
+// One SplitMix64 draw: decorrelates the per-episode seeds derived from (pool seed, tier,
+// episode).
 std::uint64_t mixSeed(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
+  return SplitMix64(x).next();
 }
 
-struct Reader {
-  std::string where;
-  YAML::Node node;
-  YAML::Node at(const std::string& key) const {
-    if (!node[key]) throw Error(msg(where, ": key '", key, "' is missing"));
-    return node[key];
-  }
-  double num(const std::string& key) const {
-    try {
-      return at(key).as<double>();
-    } catch (const YAML::Exception&) {
-      throw Error(msg(where, ": key '", key, "' is not a number"));
-    }
-  }
-  double numOr(const std::string& key, double fallback) const {
-    return node[key] ? num(key) : fallback;
-  }
-  Range range(const std::string& key) const {
-    YAML::Node r = at(key);
-    if (!r.IsSequence() || r.size() != 2)
-      throw Error(msg(where, ": key '", key, "' is not a [lo, hi] pair"));
-    Range out{r[0].as<double>(), r[1].as<double>()};
-    if (out.hi < out.lo) throw Error(msg(where, ": key '", key, "' has hi < lo"));
-    return out;
-  }
-  Reader sub(const std::string& key) const { return {where + "." + key, at(key)}; }
-};
+double optional(const ConfigSection& section, const std::string& key) {
+  return section.has(key) ? section.get<double>(key) : 0.0;  // absent = 0 = off
+}
 
-MpcBehaviourSettings readTier(const Reader& env, const std::string& tier) {
-  MpcBehaviourSettings s;
-  Reader w = env.sub("weights");
-  s.weights.vel = w.num("vel");
-  s.weights.lateral = w.num("lateral");
-  s.weights.height = w.num("height");
-  s.weights.upright = w.num("upright");
-  s.weights.ctrl = w.num("ctrl");
-  s.weights.smooth = w.num("smooth");
-  s.weights.fall_penalty = w.num("fall_penalty");
-  s.weights.max_tilt = w.num("max_tilt");
-  s.weights.max_height = w.numOr("max_height", 0.0);
-  s.weights.progress = w.numOr("progress", 0.0);
-  s.target_height = env.num("target_height");
-  Reader t = env.sub(tier);
-  Reader p = t.sub("planner");
-  s.planner.horizon = static_cast<int>(p.num("horizon"));
-  s.planner.knots = static_cast<int>(p.num("knots"));
-  s.planner.samples = static_cast<int>(p.num("samples"));
-  s.planner.noise = p.num("noise");
-  s.planner.temperature = p.num("temperature");
-  s.planner.substeps = static_cast<int>(p.num("substeps"));
-  s.planner.euler = p.num("euler") != 0;
-  s.planner.residual_decay = p.numOr("residual_decay", 1.0);
-  s.speed = t.range("speed");
-  s.lean = t.range("lean");
-  s.ctrl_scale = t.range("ctrl_scale");
-  s.smooth_scale = t.range("smooth_scale");
-  s.action_noise = t.num("action_noise");
-  if (t.node["prior"]) {
-    // Relative prior paths are read from the source tree, like the default config.
-    s.prior = t.at("prior").as<std::string>();
-    if (!s.prior.empty() && s.prior[0] != '/') s.prior = msg(PREC_SOURCE_DIR, "/", s.prior);
+Range rangeOf(const ConfigSection& section, const std::string& key) {
+  const auto v = section.get<std::vector<double>>(key);
+  if (v.size() != 2) section.fail(key, "is not a [lo, hi] pair");
+  if (v[1] < v[0]) section.fail(key, "has hi < lo");
+  return {v[0], v[1]};
+}
+
+MpcBehaviourConfig tierConfigFrom(const ConfigSection& env, const ConfigSection& t) {
+  MpcBehaviourConfig s;
+  const ConfigSection w = env.sub("weights");
+  s.weights.vel = w.get<double>("vel");
+  s.weights.lateral = w.get<double>("lateral");
+  s.weights.height = w.get<double>("height");
+  s.weights.upright = w.get<double>("upright");
+  s.weights.ctrl = w.get<double>("ctrl");
+  s.weights.smooth = w.get<double>("smooth");
+  s.weights.fall_penalty = w.get<double>("fall_penalty");
+  s.weights.max_tilt = w.get<double>("max_tilt");
+  s.weights.max_height = optional(w, "max_height");
+  s.weights.progress = optional(w, "progress");
+  s.target_height = env.get<double>("target_height");
+  const ConfigSection p = t.sub("planner");
+  s.planner.horizon = p.get<int>("horizon");
+  s.planner.knots = p.get<int>("knots");
+  s.planner.samples = p.get<int>("samples");
+  s.planner.noise = p.get<double>("noise");
+  s.planner.temperature = p.get<double>("temperature");
+  s.planner.substeps = p.get<int>("substeps");
+  s.planner.euler = p.get<int>("euler") != 0;
+  s.speed = rangeOf(t, "speed");
+  s.lean = rangeOf(t, "lean");
+  s.ctrl_scale = rangeOf(t, "ctrl_scale");
+  s.smooth_scale = rangeOf(t, "smooth_scale");
+  s.action_noise = t.get<double>("action_noise");
+  // The residual decay exists only around a prior (a key without one is rejected as unread).
+  if (t.has("prior")) {
+    s.prior = t.get<std::string>("prior");
+    s.planner.residual_decay = p.get<double>("residual_decay");
+  } else {
+    s.planner.residual_decay = 1;  // unused without a prior
   }
+  p.rejectUnknown();
   return s;
 }
 
-std::string settingsJson(const MpcBehaviourSettings& s) {
+// The project directory of a config file: the parent of its folder (config/pools.yaml in a
+// checkout or in the installed share/prec). Relative data paths in the file are under it.
+fs::path projectDirOf(const std::string& config_path) {
+  return fs::absolute(config_path).lexically_normal().parent_path().parent_path();
+}
+
+// A path as it is stored in a pool's metadata: relative to the project directory, or its
+// file name when it lies outside (never an absolute path of the machine that made it).
+std::string projectRelative(const std::string& path, const fs::path& project) {
+  if (path.empty()) return path;
+  const fs::path rel = fs::absolute(path).lexically_normal().lexically_relative(project);
+  if (rel.empty() || *rel.begin() == "..") return fs::path(path).filename().string();
+  return rel.string();
+}
+
+// The behaviour's config with its prior path resolved against the project directory.
+MpcBehaviourConfig resolved(MpcBehaviourConfig s, const fs::path& project) {
+  if (!s.prior.empty() && fs::path(s.prior).is_relative()) s.prior = (project / s.prior).string();
+  return s;
+}
+
+nlohmann::ordered_json settingsJson(const MpcBehaviourConfig& s) {
   const auto& p = s.planner;
   const auto& w = s.weights;
-  auto range = [](Range r) { return msg("[", r.lo, ",", r.hi, "]"); };
-  return msg("{\"planner\":{\"horizon\":", p.horizon, ",\"knots\":", p.knots,
-             ",\"samples\":", p.samples, ",\"noise\":", p.noise, ",\"temperature\":", p.temperature,
-             ",\"substeps\":", p.substeps, ",\"euler\":", p.euler ? "true" : "false",
-             ",\"residual_decay\":", p.residual_decay, "},\"weights\":{\"vel\":", w.vel,
-             ",\"lateral\":", w.lateral, ",\"height\":", w.height, ",\"upright\":", w.upright,
-             ",\"ctrl\":", w.ctrl, ",\"smooth\":", w.smooth, ",\"fall_penalty\":", w.fall_penalty,
-             ",\"max_tilt\":", w.max_tilt, ",\"progress\":", w.progress,
-             ",\"max_height\":", w.max_height, "},\"target_height\":", s.target_height,
-             ",\"speed\":", range(s.speed), ",\"lean\":", range(s.lean),
-             ",\"ctrl_scale\":", range(s.ctrl_scale), ",\"smooth_scale\":", range(s.smooth_scale),
-             ",\"action_noise\":", s.action_noise, ",\"prior\":\"", s.prior, "\"}");
+  auto range = [](Range r) { return nlohmann::ordered_json::array({r.lo, r.hi}); };
+  return {{"planner",
+           {{"horizon", p.horizon},
+            {"knots", p.knots},
+            {"samples", p.samples},
+            {"noise", p.noise},
+            {"temperature", p.temperature},
+            {"substeps", p.substeps},
+            {"euler", p.euler},
+            {"residual_decay", p.residual_decay}}},
+          {"weights",
+           {{"vel", w.vel},
+            {"lateral", w.lateral},
+            {"height", w.height},
+            {"upright", w.upright},
+            {"ctrl", w.ctrl},
+            {"smooth", w.smooth},
+            {"fall_penalty", w.fall_penalty},
+            {"max_tilt", w.max_tilt},
+            {"progress", w.progress},
+            {"max_height", w.max_height}}},
+          {"target_height", s.target_height},
+          {"speed", range(s.speed)},
+          {"lean", range(s.lean)},
+          {"ctrl_scale", range(s.ctrl_scale)},
+          {"smooth_scale", range(s.smooth_scale)},
+          {"action_noise", s.action_noise},
+          {"prior", s.prior}};
 }
 
 }  // namespace
 
-GeneratorConfig loadGeneratorConfig(const std::string& yaml_path, const std::string& env) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml_path);
-  } catch (const YAML::Exception& e) {
-    throw Error(msg(yaml_path, ": cannot read YAML (", e.what(), ")"));
-  }
-  Reader r{yaml_path, root};
-  Reader e = r.sub(env);
-  return {readTier(e, "medium"), readTier(e, "expert")};
+GeneratorConfig generatorConfigFrom(const ConfigSection& section) {
+  GeneratorConfig c{tierConfigFrom(section, section.sub("medium")),
+                    tierConfigFrom(section, section.sub("expert"))};
+  section.rejectUnknown();
+  return c;
 }
 
-std::string defaultPoolConfig() {
-  return msg(PREC_SOURCE_DIR, "/config/pools.yaml");
+GeneratorConfig loadGeneratorConfig(const std::string& yaml_path, const std::string& env) {
+  return generatorConfigFrom(Config::load(yaml_path).section(env));
+}
+
+GenerateConfig generateConfigFrom(const ConfigSection& section) {
+  GenerateConfig c;
+  const long long transitions = section.get<long long>("transitions");
+  if (transitions <= 0) section.fail("transitions", "is not positive");
+  c.transitions = static_cast<std::size_t>(transitions);
+  const auto mix = section.get<std::vector<int>>("mix");
+  if (mix.size() != 3 || mix[0] < 0 || mix[1] < 0 || mix[2] < 0 || mix[0] + mix[1] + mix[2] == 0)
+    section.fail("mix", "is not [random, medium, expert] (non-negative, not all zero)");
+  c.mix = {mix[0], mix[1], mix[2]};
+  c.segment_length = section.get<int>("segment_length");
+  if (c.segment_length < 2) section.fail("segment_length", "is not >= 2");
+  c.threads = section.get<int>("threads");
+  if (c.threads < 1) section.fail("threads", "is not >= 1");
+  c.gzip = section.get<int>("gzip");
+  if (c.gzip < 0 || c.gzip > 9) section.fail("gzip", "is not in 0..9");
+  section.rejectUnknown();
+  return c;
 }
 
 std::array<int, 3> parseMix(const std::string& text) {
@@ -151,17 +187,17 @@ std::unique_ptr<Behaviour> makeTierBehaviour(const Env& env, const std::string& 
                                              int threads) {
   if (tier == 0) return std::make_unique<RandomBehaviour>(env);
   if (tier != 1 && tier != 2) throw Error(msg("tier: value ", tier, " is not 0, 1 or 2"));
-  GeneratorConfig cfg =
-      loadGeneratorConfig(yaml_path.empty() ? defaultPoolConfig() : yaml_path, env.name());
-  MpcBehaviourSettings s = tier == 1 ? cfg.medium : cfg.expert;
+  const GeneratorConfig cfg = loadGeneratorConfig(yaml_path, env.name());
+  MpcBehaviourConfig s = resolved(tier == 1 ? cfg.medium : cfg.expert, projectDirOf(yaml_path));
   s.planner.threads = threads;
   return std::make_unique<MpcBehaviour>(env, s);
 }
 
-data::Pool generatePool(const GenerateOptions& o,
+data::Pool generatePool(const GenerateRequest& o,
                         const std::function<void(std::size_t)>& progress) {
-  const std::string config = o.config_path.empty() ? defaultPoolConfig() : o.config_path;
-  GeneratorConfig cfg = loadGeneratorConfig(config, o.env);
+  const GeneratorConfig written = loadGeneratorConfig(o.config_path, o.env);
+  const fs::path project = projectDirOf(o.config_path);
+  GeneratorConfig cfg{resolved(written.medium, project), resolved(written.expert, project)};
   cfg.medium.planner.threads = cfg.expert.planner.threads = o.threads;
   std::unique_ptr<Env> env = makeEnv(o.env);
 
@@ -174,10 +210,13 @@ data::Pool generatePool(const GenerateOptions& o,
   pool.segment_length = o.segment_length;
   pool.seed = o.seed;
   pool.code_version = data::codeVersion();
-  pool.generator = msg("{\"transitions\":", o.transitions, ",\"mix\":[", o.mix[0], ",", o.mix[1],
-                       ",", o.mix[2], "],\"threads\":", o.threads, ",\"config\":\"", config,
-                       "\",\"medium\":", settingsJson(cfg.medium),
-                       ",\"expert\":", settingsJson(cfg.expert), "}");
+  pool.generator = nlohmann::ordered_json{{"transitions", o.transitions},
+                                          {"mix", {o.mix[0], o.mix[1], o.mix[2]}},
+                                          {"threads", o.threads},
+                                          {"config", projectRelative(o.config_path, project)},
+                                          {"medium", settingsJson(written.medium)},
+                                          {"expert", settingsJson(written.expert)}}
+                       .dump();
 
   const int total_mix = std::accumulate(o.mix.begin(), o.mix.end(), 0);
   std::size_t assigned = 0;

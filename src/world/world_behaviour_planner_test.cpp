@@ -146,7 +146,7 @@ TEST(MppiPlanner, RejectsBadSettings) {
 
 TEST(MpcBehaviour, DrawsAStyleInsideTheConfiguredRangesPerEpisode) {
   auto env = makeEnv("hopper");
-  MpcBehaviourSettings s;
+  MpcBehaviourConfig s;
   s.planner = tinyPlanner(1);
   s.weights = hopperWeights();
   s.speed = {0.5, 1.5};

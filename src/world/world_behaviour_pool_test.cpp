@@ -30,8 +30,8 @@ std::string writeTinyConfig() {
   return path;
 }
 
-GenerateOptions tinyOptions(const std::string& config, std::uint64_t seed) {
-  GenerateOptions o;
+GenerateRequest tinyRequest(const std::string& config, std::uint64_t seed) {
+  GenerateRequest o;
   o.env = "hopper";
   o.transitions = 150;
   o.mix = {1, 2, 2};
@@ -44,15 +44,15 @@ GenerateOptions tinyOptions(const std::string& config, std::uint64_t seed) {
 
 TEST(PoolGenerate, SameSeedGivesIdenticalDatasets) {
   std::string config = writeTinyConfig();
-  GenerateOptions with_infos = tinyOptions(config, 4);
+  GenerateRequest with_infos = tinyRequest(config, 4);
   with_infos.infos = true;
   data::Pool a = generatePool(with_infos);
-  GenerateOptions one_thread = with_infos;
+  GenerateRequest one_thread = with_infos;
   one_thread.threads = 1;
   data::Pool b = generatePool(one_thread);
   ASSERT_EQ(a.nq, 6);
   ASSERT_EQ(a.qpos.size(), a.size() * 6u);
-  data::Pool c = generatePool(tinyOptions(config, 5));
+  data::Pool c = generatePool(tinyRequest(config, 5));
   EXPECT_EQ(a.observations, b.observations);
   EXPECT_EQ(a.actions, b.actions);
   EXPECT_EQ(a.rewards, b.rewards);
@@ -66,14 +66,14 @@ TEST(PoolGenerate, SameSeedGivesIdenticalDatasets) {
 
 TEST(PoolGenerate, SplitsTheBudgetByTierAndWritesAValidFile) {
   std::string config = writeTinyConfig();
-  data::Pool p = generatePool(tinyOptions(config, 1));
+  data::Pool p = generatePool(tinyRequest(config, 1));
   ASSERT_EQ(p.size(), 150u);
   std::size_t per_tier[3] = {0, 0, 0};
   for (const auto& e : p.episodes) per_tier[static_cast<int>(e.tier)] += e.length;
   EXPECT_EQ(per_tier[0], 30u);
   EXPECT_EQ(per_tier[1], 60u);
   EXPECT_EQ(per_tier[2], 60u);
-  // infos/qpos and infos/qvel are left out unless GenerateOptions::infos asks for them.
+  // infos/qpos and infos/qvel are left out unless GenerateRequest::infos asks for them.
   EXPECT_EQ(p.nq, 0);
   EXPECT_EQ(p.nv, 0);
   EXPECT_TRUE(p.qpos.empty() && p.qvel.empty());
@@ -90,6 +90,9 @@ TEST(PoolGenerate, SplitsTheBudgetByTierAndWritesAValidFile) {
   data::Pool q = data::loadPool(path);
   EXPECT_EQ(q.observations, p.observations);
   EXPECT_NE(q.generator.find("\"samples\":6"), std::string::npos) << q.generator;
+  // No absolute path of this machine in the metadata: the config is named relative to its
+  // project directory (here the parent of the temp folder).
+  EXPECT_EQ(q.generator.find("\"config\":\"/"), std::string::npos) << q.generator;
   std::remove(path.c_str());
   std::remove(config.c_str());
 }
@@ -108,8 +111,22 @@ TEST(PoolGenerate, ParsesMixAndConfigWithClearErrors) {
   }
   std::remove(config.c_str());
   // The committed config has both tiers for every robot.
-  for (const auto& env : robots::robotNames())
-    EXPECT_NO_THROW(loadGeneratorConfig(defaultPoolConfig(), env));
+  const std::string repo = std::string(PREC_TEST_ROOT) + "/config/pools.yaml";
+  for (const auto& env : robots::robotNames()) EXPECT_NO_THROW(loadGeneratorConfig(repo, env));
+  // A key the loader does not read (a typo) is an error naming it and the file.
+  const std::string typo = msg(::testing::TempDir(), "/prec_pools_typo_", getpid(), ".yaml");
+  {
+    std::ifstream in(writeTinyConfig());
+    std::ofstream(typo) << in.rdbuf() << "  target_heigth: 1.0\n";
+  }
+  try {
+    loadGeneratorConfig(typo, "hopper");
+    ADD_FAILURE() << "typo accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("hopper.target_heigth"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(typo), std::string::npos) << e.what();
+  }
+  std::remove(typo.c_str());
 }
 
 TEST(PoolGenerate, ReadsOptionalWeightsAndThePriorPath) {
@@ -125,7 +142,8 @@ TEST(PoolGenerate, ReadsOptionalWeightsAndThePriorPath) {
       out << "  " << tier << ":\n"
           << (std::string(tier) == "expert" ? "    prior: data/priors/hopper.yaml\n" : "")
           << "    planner: {horizon: 10, knots: 3, samples: 6, noise: 0.3, temperature: 0.1, "
-             "substeps: 2, euler: 1}\n"
+             "substeps: 2, euler: 1"
+          << (std::string(tier) == "expert" ? ", residual_decay: 0.5" : "") << "}\n"
              "    speed: [0.5, 1.5]\n    lean: [0, 0]\n    ctrl_scale: [1, 1]\n"
              "    smooth_scale: [1, 1]\n    action_noise: 0\n";
   }
@@ -133,7 +151,8 @@ TEST(PoolGenerate, ReadsOptionalWeightsAndThePriorPath) {
   EXPECT_DOUBLE_EQ(cfg.expert.weights.max_height, 0.9);
   EXPECT_DOUBLE_EQ(cfg.expert.weights.progress, 0.5);
   EXPECT_EQ(cfg.medium.prior, "");
-  EXPECT_EQ(cfg.expert.prior, msg(PREC_SOURCE_DIR, "/data/priors/hopper.yaml"));
+  EXPECT_EQ(cfg.expert.prior, "data/priors/hopper.yaml");  // as written: project-relative
+  EXPECT_DOUBLE_EQ(cfg.expert.planner.residual_decay, 0.5);
   std::remove(path.c_str());
 }
 

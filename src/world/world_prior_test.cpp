@@ -78,8 +78,8 @@ TEST(LinearPolicy, BadFilesNameTheField) {
   expectLoadError("[unclosed", "cannot read policy");
 }
 
-ArsSettings tinyArs(int threads) {
-  ArsSettings s;
+ArsConfig tinyArs(int threads) {
+  ArsConfig s;
   s.iterations = 6;
   s.directions = 4;
   s.top = 2;
@@ -100,7 +100,7 @@ TEST(Ars, SameSeedGivesTheSamePolicyWhateverTheThreadCount) {
   EXPECT_EQ(one.weights, two.weights);
   EXPECT_EQ(one.obs_mean, two.obs_mean);
   EXPECT_FALSE(one.weights.isZero()) << "training should move the weights";
-  ArsSettings other = tinyArs(2);
+  ArsConfig other = tinyArs(2);
   other.seed = 8;
   EXPECT_NE(trainArs("hopper", other, {}).weights, two.weights);
 }
@@ -121,7 +121,7 @@ TEST(Ars, ReportsEveryIterationAndEvaluatesOnSchedule) {
 
 TEST(Ars, ImprovesTheHopperOverTheZeroPolicy) {
   // 40 iterations of the paper's hopper settings (~1 s): the zero policy falls at once.
-  ArsSettings s = tinyArs(2);
+  ArsConfig s = tinyArs(2);
   s.iterations = 40;
   s.directions = 8;
   s.top = 4;
@@ -136,7 +136,7 @@ TEST(Ars, ImprovesTheHopperOverTheZeroPolicy) {
 }
 
 TEST(Ars, RejectsBadSettingsByName) {
-  ArsSettings s = tinyArs(1);
+  ArsConfig s = tinyArs(1);
   s.top = 5;
   try {
     checkArsSettings(s);

@@ -33,8 +33,30 @@ std::vector<std::string> clusteringMethodNames() {
   return out;
 }
 
+BaselinesConfig baselinesConfigFrom(const ConfigSection& section) {
+  BaselinesConfig c;
+  c.kmeans_restarts = section.get<int>("kmeans_restarts");
+  c.logreg_l2 = section.get<double>("logreg_l2");
+  c.mlp_hidden = section.get<std::vector<int>>("mlp_hidden");
+  c.mlp_epochs = section.get<int>("mlp_epochs");
+  c.mlp_lr = section.get<double>("mlp_lr");
+  c.mlp_weight_decay = section.get<double>("mlp_weight_decay");
+  section.rejectUnknown();
+  if (c.kmeans_restarts < 1) section.fail("kmeans_restarts", "is not >= 1");
+  if (!(c.logreg_l2 >= 0)) section.fail("logreg_l2", "is not >= 0");
+  if (c.mlp_epochs < 0) section.fail("mlp_epochs", "is not >= 0");
+  if (!(c.mlp_lr > 0)) section.fail("mlp_lr", "is not > 0");
+  return c;
+}
+
+ClusteringConfig clusteringConfigFrom(const Config& config) {
+  return {baselinesConfigFrom(config.section("baselines")),
+          rewardHeadConfigFrom(config.section("reward_heads")),
+          leakyEmConfigFrom(config.section("em"))};
+}
+
 std::unique_ptr<ClusteringMethod> makeClusteringMethod(const std::string& name,
-                                                       const YAML::Node& config) {
+                                                       const ClusteringConfig& config) {
   auto it = registry().find(name);
   if (it == registry().end()) {
     std::string known;

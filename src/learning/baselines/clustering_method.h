@@ -9,10 +9,12 @@
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
 #include <Eigen/Core>
 
 #include "learning/labelled_segments.h"
+#include "learning/leaky_em.h"
+#include "learning/reward_heads.h"
+#include "util/config.h"
 
 namespace prec::learning {
 
@@ -34,25 +36,35 @@ class ClusteringMethod {
   virtual std::string diagnosticsJson() const { return "null"; }
 };
 
-// The factory receives the whole (merged) config; methods read their own section.
-using ClusteringFactory = std::function<std::unique_ptr<ClusteringMethod>(const YAML::Node&)>;
+// The baselines: section of a run config (config/paper.yaml documents each key).
+struct BaselinesConfig {
+  int kmeans_restarts = 0;  // k-means++ restarts of every k-means-based method
+  double logreg_l2 = 0;     // W-K-Means (Axis)
+  std::vector<int> mlp_hidden;
+  int mlp_epochs = 0;
+  double mlp_lr = 0;
+  double mlp_weight_decay = 0;
+};
+BaselinesConfig baselinesConfigFrom(const ConfigSection& section);
+
+// Everything a clustering method may be built from: the baselines' settings, and PREC's
+// reward heads and leaky EM (whose em.init names the method giving its initial assignment).
+struct ClusteringConfig {
+  BaselinesConfig baselines;
+  RewardHeadConfig reward_heads;
+  LeakyEmConfig em;
+};
+// Reads the baselines:, reward_heads: and em: sections of a run config.
+ClusteringConfig clusteringConfigFrom(const Config& config);
+
+using ClusteringFactory = std::function<std::unique_ptr<ClusteringMethod>(const ClusteringConfig&)>;
 
 bool registerClusteringMethod(const std::string& name, ClusteringFactory factory);
 // Registered names in the seed's Table 1 order (unknown extras after, alphabetically).
 std::vector<std::string> clusteringMethodNames();
 // Throws prec::Error naming the method and listing the known ones.
 std::unique_ptr<ClusteringMethod> makeClusteringMethod(const std::string& name,
-                                                       const YAML::Node& config);
-
-// cfg[section][key] as T, or `fallback` when the section or key is absent.
-template <typename T>
-T configOr(const YAML::Node& cfg, const char* section, const char* key, const T& fallback) {
-  if (!cfg || !cfg.IsMap()) return fallback;
-  const YAML::Node s = cfg[section];
-  if (!s || !s.IsMap()) return fallback;
-  const YAML::Node v = s[key];
-  return v ? v.as<T>() : fallback;
-}
+                                                       const ClusteringConfig& config);
 
 // Checks k against the number of users (1 <= k <= N) and the inputs a method needs.
 void checkClusteringArgs(const ClusteringInputs& in, int k, bool needs_phi,

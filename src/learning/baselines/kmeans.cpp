@@ -45,14 +45,17 @@ Eigen::MatrixXd seedPlusPlus(const Eigen::MatrixXd& x, int k, std::mt19937_64& r
   return centers;
 }
 
-KMeansResult lloyd(const Eigen::MatrixXd& x, Eigen::MatrixXd centers, const KMeansOptions& opt) {
+constexpr int kMaxIter = 300;
+constexpr double kTol = 1e-10;
+
+KMeansResult lloyd(const Eigen::MatrixXd& x, Eigen::MatrixXd centers) {
   const Eigen::Index n = x.rows();
   const int k = static_cast<int>(centers.rows());
   KMeansResult r;
   r.labels.assign(n, 0);
   std::vector<double> dist(n);
   double prev = std::numeric_limits<double>::infinity();
-  for (int it = 0; it < opt.max_iter; ++it) {
+  for (int it = 0; it < kMaxIter; ++it) {
     r.inertia = 0.0;
     for (Eigen::Index i = 0; i < n; ++i) {
       double best = std::numeric_limits<double>::infinity();
@@ -86,7 +89,7 @@ KMeansResult lloyd(const Eigen::MatrixXd& x, Eigen::MatrixXd centers, const KMea
       count[c] = 1;
     }
     for (int c = 0; c < k; ++c) centers.row(c) = sum.row(c) / count[c];
-    if (prev - r.inertia <= opt.tol * std::max(1.0, r.inertia)) break;
+    if (prev - r.inertia <= kTol * std::max(1.0, r.inertia)) break;
     prev = r.inertia;
   }
   // Final assignment against the final centres keeps labels and inertia consistent.
@@ -112,16 +115,16 @@ KMeansResult lloyd(const Eigen::MatrixXd& x, Eigen::MatrixXd centers, const KMea
 
 }  // namespace
 
-KMeansResult kmeans(const Eigen::MatrixXd& points, int k, std::uint64_t seed,
-                    const KMeansOptions& options) {
+KMeansResult kmeans(const Eigen::MatrixXd& points, int k, std::uint64_t seed, int restarts) {
   if (k < 1 || k > points.rows())
     throw Error(msg("kmeans: k ", k, " is not in [1, ", points.rows(), "] (points)"));
   if (!points.allFinite()) throw Error("kmeans: points contain a non-finite value");
+  if (restarts < 1) throw Error(msg("kmeans: restarts ", restarts, " is not >= 1"));
   std::mt19937_64 rng(seed);
   KMeansResult best;
   best.inertia = std::numeric_limits<double>::infinity();
-  for (int r = 0; r < std::max(1, options.restarts); ++r) {
-    KMeansResult run = lloyd(points, seedPlusPlus(points, k, rng), options);
+  for (int r = 0; r < restarts; ++r) {
+    KMeansResult run = lloyd(points, seedPlusPlus(points, k, rng));
     if (run.inertia < best.inertia) best = std::move(run);
   }
   return best;

@@ -9,20 +9,20 @@ namespace {
 
 class KMeansAxis : public ClusteringMethod {
  public:
-  explicit KMeansAxis(int restarts) { options_.restarts = restarts; }
+  explicit KMeansAxis(int restarts) : restarts_(restarts) {}
   std::string name() const override { return "K-Means (Axis)"; }
   std::vector<int> cluster(const ClusteringInputs& in, int k, std::uint64_t seed) override {
     checkClusteringArgs(in, k, true, name());
     const GoodBadMeans sets = goodBadMeans(*in.data, *in.phi);
-    return kmeans(sets.good - sets.bad, k, seed, options_).labels;
+    return kmeans(sets.good - sets.bad, k, seed, restarts_).labels;
   }
 
  private:
-  KMeansOptions options_;
+  int restarts_;
 };
 
-const bool kRegistered = registerClusteringMethod("K-Means (Axis)", [](const YAML::Node& cfg) {
-  return std::make_unique<KMeansAxis>(configOr(cfg, "baselines", "kmeans_restarts", 10));
+const bool kRegistered = registerClusteringMethod("K-Means (Axis)", [](const ClusteringConfig& c) {
+  return std::make_unique<KMeansAxis>(c.baselines.kmeans_restarts);
 });
 
 }  // namespace

@@ -11,22 +11,22 @@ namespace {
 
 class KMeansSets : public ClusteringMethod {
  public:
-  explicit KMeansSets(int restarts) { options_.restarts = restarts; }
+  explicit KMeansSets(int restarts) : restarts_(restarts) {}
   std::string name() const override { return "K-Means"; }
   std::vector<int> cluster(const ClusteringInputs& in, int k, std::uint64_t seed) override {
     checkClusteringArgs(in, k, false, name());
     const GoodBadMeans sets = goodBadMeans(*in.data, segmentMeanFeatures(*in.data));
     Eigen::MatrixXd x(sets.good.rows(), sets.good.cols() * 2);
     x << sets.good, sets.bad;
-    return kmeans(standardizeColumns(x), k, seed, options_).labels;
+    return kmeans(standardizeColumns(x), k, seed, restarts_).labels;
   }
 
  private:
-  KMeansOptions options_;
+  int restarts_;
 };
 
-const bool kRegistered = registerClusteringMethod("K-Means", [](const YAML::Node& cfg) {
-  return std::make_unique<KMeansSets>(configOr(cfg, "baselines", "kmeans_restarts", 10));
+const bool kRegistered = registerClusteringMethod("K-Means", [](const ClusteringConfig& c) {
+  return std::make_unique<KMeansSets>(c.baselines.kmeans_restarts);
 });
 
 }  // namespace

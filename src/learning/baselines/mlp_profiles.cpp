@@ -17,17 +17,9 @@
 namespace prec::learning {
 namespace {
 
-struct MlpBaselineConfig {
-  std::vector<int> hidden = {64, 64};
-  int epochs = 200;  // full-batch steps on the user's own labels
-  double lr = 1e-3;
-  double weight_decay = 1e-4;
-  int restarts = 10;
-};
-
 class MlpProfiles : public ClusteringMethod {
  public:
-  explicit MlpProfiles(const MlpBaselineConfig& c) : config_(c) {}
+  explicit MlpProfiles(const BaselinesConfig& c) : config_(c) {}
   std::string name() const override { return "MLP"; }
 
   std::vector<int> cluster(const ClusteringInputs& in, int k, std::uint64_t seed) override {
@@ -42,9 +34,7 @@ class MlpProfiles : public ClusteringMethod {
       const double norm = centred.norm();
       profiles.row(u) = norm > 1e-12 ? Eigen::RowVectorXd(centred / norm) : centred;
     }
-    KMeansOptions opt;
-    opt.restarts = config_.restarts;
-    return kmeans(profiles, k, seed, opt).labels;
+    return kmeans(profiles, k, seed, config_.kmeans_restarts).labels;
   }
 
  private:
@@ -52,12 +42,12 @@ class MlpProfiles : public ClusteringMethod {
                                 const std::vector<int>& labels, std::uint64_t seed) const {
     nn::MlpConfig mc;
     mc.sizes.push_back(static_cast<int>(segs.rows()));
-    for (int h : config_.hidden) mc.sizes.push_back(h);
+    for (int h : config_.mlp_hidden) mc.sizes.push_back(h);
     mc.sizes.push_back(1);
     nn::Mlp net(mc, seed);
     nn::AdamWConfig ac;
-    ac.lr = config_.lr;
-    ac.weightDecay = config_.weight_decay;
+    ac.lr = config_.mlp_lr;
+    ac.weightDecay = config_.mlp_weight_decay;
     nn::AdamW opt(ac, net.numParams());
     std::vector<int> used;
     for (int m : labels)
@@ -71,7 +61,7 @@ class MlpProfiles : public ClusteringMethod {
         y[j] = data.value[used[j]];
         w[j] = data.weight[used[j]];
       }
-      for (int e = 0; e < config_.epochs; ++e) {
+      for (int e = 0; e < config_.mlp_epochs; ++e) {
         nn::bceWithLogits<float>(net.forward(x, true), y, w, d_out);
         net.backward(d_out);
         opt.step(net);
@@ -80,18 +70,11 @@ class MlpProfiles : public ClusteringMethod {
     return net.forward(segs, false).cast<double>();
   }
 
-  MlpBaselineConfig config_;
+  BaselinesConfig config_;
 };
 
-const bool kRegistered = registerClusteringMethod("MLP", [](const YAML::Node& cfg) {
-  MlpBaselineConfig c;
-  c.hidden = configOr(cfg, "baselines", "mlp_hidden", c.hidden);
-  c.epochs = configOr(cfg, "baselines", "mlp_epochs", c.epochs);
-  c.lr = configOr(cfg, "baselines", "mlp_lr", c.lr);
-  c.weight_decay = configOr(cfg, "baselines", "mlp_weight_decay", c.weight_decay);
-  c.restarts = configOr(cfg, "baselines", "kmeans_restarts", c.restarts);
-  return std::make_unique<MlpProfiles>(c);
-});
+const bool kRegistered = registerClusteringMethod(
+    "MLP", [](const ClusteringConfig& c) { return std::make_unique<MlpProfiles>(c.baselines); });
 
 }  // namespace
 }  // namespace prec::learning

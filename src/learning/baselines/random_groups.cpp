@@ -26,7 +26,7 @@ class RandomGroups : public ClusteringMethod {
 };
 
 const bool kRegistered = registerClusteringMethod(
-    "Random", [](const YAML::Node&) { return std::make_unique<RandomGroups>(); });
+    "Random", [](const ClusteringConfig&) { return std::make_unique<RandomGroups>(); });
 
 }  // namespace
 }  // namespace prec::learning

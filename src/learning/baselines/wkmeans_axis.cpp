@@ -46,7 +46,7 @@ Eigen::Vector3d fitUserWeights(const LabelledSegments& data, const Eigen::Matrix
 
 class WKMeansAxis : public ClusteringMethod {
  public:
-  WKMeansAxis(double l2, int restarts) : l2_(l2) { options_.restarts = restarts; }
+  WKMeansAxis(double l2, int restarts) : l2_(l2), restarts_(restarts) {}
   std::string name() const override { return "W-K-Means (Axis)"; }
   std::vector<int> cluster(const ClusteringInputs& in, int k, std::uint64_t seed) override {
     checkClusteringArgs(in, k, true, name());
@@ -54,18 +54,18 @@ class WKMeansAxis : public ClusteringMethod {
     Eigen::MatrixXd w(in.data->num_users, 3);
     for (int u = 0; u < in.data->num_users; ++u)
       w.row(u) = fitUserWeights(*in.data, *in.phi, by_user[u], l2_).transpose();
-    return kmeans(w, k, seed, options_).labels;
+    return kmeans(w, k, seed, restarts_).labels;
   }
 
  private:
   double l2_;
-  KMeansOptions options_;
+  int restarts_;
 };
 
-const bool kRegistered = registerClusteringMethod("W-K-Means (Axis)", [](const YAML::Node& cfg) {
-  return std::make_unique<WKMeansAxis>(configOr(cfg, "baselines", "logreg_l2", 1.0),
-                                       configOr(cfg, "baselines", "kmeans_restarts", 10));
-});
+const bool kRegistered =
+    registerClusteringMethod("W-K-Means (Axis)", [](const ClusteringConfig& c) {
+      return std::make_unique<WKMeansAxis>(c.baselines.logreg_l2, c.baselines.kmeans_restarts);
+    });
 
 }  // namespace
 }  // namespace prec::learning

@@ -1,0 +1,195 @@
+// The training pipeline end to end at the tiny test scale: a run on the fixture pool, bad
+// requests refused before any work, and a run killed with SIGKILL mid-IQL that resumes to
+// policies bit-identical to an uninterrupted run's.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "data/label_io.h"
+#include "deploy/bundle.h"
+#include "deploy/signing.h"
+#include "pipeline/run_dir.h"
+#include "pipeline/train.h"
+#include "util/error.h"
+
+namespace prec::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kFixtures = std::string(PREC_TEST_ROOT) + "/test/fixtures";
+// The tiny test scale (its gate profile is test-only: 200 IQL steps cannot train a policy
+// that passes the deployable thresholds).
+const std::string kConfig = std::string(PREC_TEST_ROOT) + "/config/ci.yaml";
+
+// Random labels (seeded) of `users` users on every segment row of the fixture pool: the
+// pipeline needs labels, not meaningful ones.
+std::string writeLabels(const fs::path& dir, int users, int segments) {
+  data::LabelSet set;
+  set.meta.env = "hopper";
+  set.meta.pool = kFixtures + "/tiny_pool_hopper.h5";
+  std::mt19937_64 rng(5);
+  for (int u = 0; u < users; ++u) {
+    set.user_ids.push_back("user" + std::to_string(u));
+    for (int s = 0; s < segments; ++s) {
+      set.user.push_back(u);
+      set.segment.push_back(s);
+      set.value.push_back((rng() % 2) ? 1.0f : 0.0f);
+      set.weight.push_back(1.0f);
+    }
+  }
+  fs::create_directories(dir);
+  const std::string path = (dir / "labels.h5").string();
+  data::saveLabels(path, set);
+  return path;
+}
+
+class PipelineTrain : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() /
+            ("prec_pipeline_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    labels_ = writeLabels(root_, 6, 6);
+    keys_ = deploy::generateKeyPair((root_ / "keys").string());
+    signing_ = "deploy: {signing_key: " + keys_.secret_key + ", public_keys: [" + keys_.public_key + "]}";
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  TrainRequest request(const std::string& name) const {
+    TrainRequest r;
+    r.run_dir = (root_ / name).string();
+    r.config_path = kConfig;
+    r.env = "hopper";
+    r.k = 2;
+    r.pool_path = kFixtures + "/tiny_pool_hopper.h5";
+    r.labels_path = labels_;
+    r.config_yaml = "{" + signing_ + "}";
+    return r;
+  }
+  static std::string bytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  static std::string errorOf(const TrainRequest& r) {
+    try {
+      checkRequest(r);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "";
+  }
+  fs::path root_;
+  std::string labels_;
+  deploy::KeyPairFiles keys_;
+  std::string signing_;  // the deploy: overrides that sign with this test's key
+};
+
+TEST_F(PipelineTrain, BadRequestsAreRefusedNamingTheFieldAndValue) {
+  TrainRequest r = request("bad");
+  r.k = 0;
+  EXPECT_NE(errorOf(r).find("k: 0"), std::string::npos) << errorOf(r);
+  r.k = 7;
+  EXPECT_NE(errorOf(r).find("k: 7 is larger than the 6 users"), std::string::npos) << errorOf(r);
+  r = request("bad");
+  r.env = "humanoid";
+  EXPECT_NE(errorOf(r).find("humanoid"), std::string::npos) << errorOf(r);
+  r = request("bad");
+  r.pool_path = "/nonexistent/pool.h5";
+  EXPECT_NE(errorOf(r).find("pool_path: '/nonexistent/pool.h5'"), std::string::npos);
+  r = request("bad");
+  r.labels_path.clear();
+  r.labels_db = "/nonexistent/labels.db";
+  EXPECT_NE(errorOf(r).find("labels_db: '/nonexistent/labels.db'"), std::string::npos);
+  r = request("bad");
+  r.config_yaml = "{iql: {stpes: 3}}";
+  EXPECT_NE(errorOf(r).find("iql.stpes"), std::string::npos) << errorOf(r);
+  EXPECT_EQ(errorOf(request("good")), "");
+}
+
+TEST_F(PipelineTrain, WritesASignedBundleThatVerifiesWithTheDeployersKey) {
+  TrainRequest r = request("run");
+  r.config_yaml = "{iql: {steps: 50, hidden: [32, 32]}, " + signing_ + "}";
+  int last_stage_reports = 0;
+  double last_progress = -1;
+  bool monotone = true;
+  const TrainResult result = train(r, [&](const TrainProgress& p) {
+    monotone = monotone && p.progress >= last_progress - 1e-9;
+    last_progress = p.progress;
+    if (p.stage == "bundle") ++last_stage_reports;
+  });
+  EXPECT_TRUE(monotone);
+  EXPECT_DOUBLE_EQ(last_progress, 1.0);
+  EXPECT_EQ(last_stage_reports, 1);
+  EXPECT_TRUE(result.validated) << result.verdict;
+  ASSERT_FALSE(result.bundle_dir.empty());
+  const deploy::BundleVerdict v =
+      deploy::verifyBundle(result.bundle_dir, {deploy::loadPublicKey(keys_.public_key)});
+  EXPECT_TRUE(v.accepted) << v.summary();
+  const deploy::Manifest m = deploy::loadBundle(result.bundle_dir, {deploy::loadPublicKey(keys_.public_key)});
+  EXPECT_EQ(m.k, 2);
+  EXPECT_EQ(m.env, "hopper");
+  std::size_t users = 0;
+  for (const deploy::ClusterManifest& c : m.clusters) users += c.users.size();
+  EXPECT_EQ(users, 6u);
+  // Another key does not verify it.
+  const deploy::KeyPairFiles other = deploy::generateKeyPair((root_ / "other").string());
+  EXPECT_FALSE(deploy::verifyBundle(result.bundle_dir, {deploy::loadPublicKey(other.public_key)}).accepted);
+  // A signing key that is missing is an error, never an unsigned bundle.
+  TrainRequest nokey = request("nokey");
+  nokey.config_yaml = "{iql: {steps: 20, hidden: [16]}, deploy: {signing_key: /nonexistent/k.key}}";
+  EXPECT_THROW(train(nokey), Error);
+  EXPECT_FALSE(fs::exists(RunDir(nokey.run_dir).bundle()));
+}
+
+TEST_F(PipelineTrain, KilledMidIqlResumesToBitIdenticalPolicies) {
+  // Checkpoints every 50 of 400 steps, so the kill lands between two of them.
+  const std::string kSteps =
+      "{iql: {steps: 400, checkpoint_every: 50, hidden: [64, 64]}, " + signing_ + "}";
+  TrainRequest whole = request("whole");
+  whole.config_yaml = kSteps;
+  const TrainResult a = train(whole);
+  ASSERT_EQ(a.assignment.size(), 6u);
+
+  TrainRequest killed = request("killed");
+  killed.config_yaml = kSteps;
+  const RunDir dir(killed.run_dir);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {  // the run to kill: it never returns on its own before the kill
+    try {
+      train(killed);
+    } catch (...) {
+    }
+    _exit(0);
+  }
+  // Kill it once cluster 0 has written an IQL step checkpoint but before its policy.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(dir.iqlCheckpoint(0)) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(fs::exists(dir.iqlCheckpoint(0))) << "no IQL checkpoint within the deadline";
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+
+  EXPECT_THROW(train(killed), Error);  // a second start without resume is refused
+  killed.resume = true;
+  const TrainResult b = train(killed);
+  EXPECT_EQ(b.assignment, a.assignment);
+  for (int c = 0; c < 2; ++c)
+    EXPECT_EQ(bytes(RunDir(whole.run_dir).policy(c)), bytes(dir.policy(c))) << "cluster " << c;
+}
+
+}  // namespace
+}  // namespace prec::pipeline
