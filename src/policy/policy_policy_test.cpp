@@ -1,6 +1,7 @@
 // The deployable Policy: it computes the actor's tanh(mu) of the normalised state from raw
 // observations, act() and actBatch() agree, save/load round-trips exactly and names the file
-// on errors, and act() performs no heap allocation (counted by a replaced operator new).
+// on errors, and act() (and IqlTrainer::step()) perform no heap allocation, counted by a
+// replaced operator new.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -89,6 +90,18 @@ TEST(Policy, ActAllocatesNothing) {
   auto* probe = new std::vector<int>(10);
   EXPECT_GT(gNews.load(), after);
   delete probe;
+}
+
+TEST(IqlTrainer, StepAllocatesNothingAfterTheFirst) {
+  const IqlDataset data = testing::banditDataset(500, 3, 2, 23);
+  IqlConfig c = testing::paperIqlConfig();
+  c.batch = 64;
+  c.hidden = {32, 32};
+  IqlTrainer trainer(data, c);
+  trainer.step();
+  const long before = gNews.load();
+  trainer.runSteps(5);
+  EXPECT_EQ(gNews.load() - before, 0) << "operator new calls inside IqlTrainer::step()";
 }
 
 TEST(Policy, SaveLoadRoundTripIsExactAndErrorsNameTheFile) {
