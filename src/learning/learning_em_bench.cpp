@@ -31,6 +31,7 @@
 #include "learning/leaky_em.h"
 #include "learning/learning_test_config.h"
 #include "learning/synthetic_labels_test_support.h"
+#include "nn/blas.h"
 
 namespace prec::learning {
 namespace {
@@ -62,6 +63,7 @@ double gPeakCpu = 0;  // best 256^3 sgemm GFLOPS per CPU second measured in this
 
 // 256^3 sgemm (Eigen product -> OpenBLAS) for about `seconds` of CPU; GFLOPS per CPU second.
 double sgemmPeakCpu(double seconds) {
+  nn::warmBlas();  // Eigen's product calls sgemm directly: warm first, or the peak reads low
   const int n = 256;
   nn::Matrix a = nn::Matrix::Random(n, n), b = nn::Matrix::Random(n, n), c(n, n);
   for (int i = 0; i < 10; ++i) c.noalias() = a * b;
