@@ -33,7 +33,7 @@ set(PREC_DEPS_data     util robots)
 set(PREC_DEPS_world    util nn data robots)
 set(PREC_DEPS_users    util data robots)
 set(PREC_DEPS_learning util nn data)  # never users: learning must not see ground truth
-set(PREC_DEPS_eval     util data users learning world)
+set(PREC_DEPS_eval     util data users learning world policy deploy)
 set(PREC_DEPS_policy   util nn data learning)
 set(PREC_DEPS_deploy   util nn data world learning policy)
 set(PREC_DEPS_pipeline util nn data world learning policy deploy)

@@ -6,7 +6,10 @@
 #include <sstream>
 
 #include "command.h"
+#include "deploy/bundle.h"
 #include "eval/clustering_experiment.h"
+#include "eval/run_welfare.h"
+#include "pipeline/run_dir.h"
 #include "learning/baselines/clustering_method.h"
 #include "robots/robot_info.h"
 #include "users/preference_dists.h"
@@ -17,6 +20,10 @@ namespace prec::cli {
 namespace {
 
 const char* kUsage =
+    "usage: prec eval welfare RUN_DIR --truth LABELS.h5 [--seed 0] [--config FILE]\n"
+    "          [--config-dir DIR] [--out RUN_DIR/welfare.md]\n"
+    "  rolls out every served policy of RUN_DIR/bundle and scores each scripted user of\n"
+    "  LABELS.h5 (its ground_truth/w) under the policy serving them\n"
     "usage: prec eval clustering [--envs all|hopper,...] [--dists all|three_groups,...]\n"
     "          [--k 2,3,5] [--seeds 0,1,2] [--methods all|PREC,...] [--config FILE]\n"
     "          [--config-dir DIR] [--pools PATTERN] [--noise 0] [--out results/clustering]\n"
@@ -51,7 +58,38 @@ std::vector<T> numbers(const std::string& flag, const std::string& s) {
   return out;
 }
 
+// `prec eval welfare RUN --truth LABELS`: what each scripted user gets from the run's bundle.
+int runWelfare(const std::vector<std::string>& args) {
+  const Flags f(args, 2, {"truth", "config", "config-dir", "seed", "out"});
+  if (f.positional().size() != 1) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+  const std::string run_dir = f.positional()[0];
+  const std::string truth = f.require("truth");
+  const std::string dir = configDir(f);
+  const Config paper = Config::load(configFile(f, "config", "paper.yaml"));
+  const eval::EvalConfig ec = eval::evalConfigFrom(paper.section("eval"));
+  const auto seed = static_cast<std::uint64_t>(f.getInt("seed", 0));
+  const std::string out = f.get("out", run_dir + "/welfare.md");
+  f.rejectUnknown();
+  const std::string bundle = run_dir + "/bundle";
+  const std::string env = deploy::manifestFromJson(
+      pipeline::readText(bundle + "/" + deploy::kManifestFileName)).env;
+  const users::DescriptorConfig desc = users::descriptorConfig(
+      users::descriptorsConfigFrom(Config::load(dir + "/descriptors.yaml").section("descriptors")),
+      env);
+  const eval::RunWelfare w = eval::evaluateRunWelfare(bundle, truth, ec, desc, seed);
+  std::string command = "prec eval welfare " + run_dir + " --truth " + truth;
+  const std::string md = eval::welfareMarkdown(w, command);
+  std::fputs(md.c_str(), stdout);
+  std::ofstream(out) << md;
+  std::printf("written to %s\n", out.c_str());
+  return 0;
+}
+
 int runEval(const std::vector<std::string>& args) {
+  if (args.size() >= 2 && args[1] == "welfare") return runWelfare(args);
   if (args.size() < 2 || args[1] != "clustering") {
     std::fputs(kUsage, stderr);
     return 2;
@@ -89,7 +127,8 @@ int runEval(const std::vector<std::string>& args) {
 }
 
 const bool kRegistered = registerCommand(
-    {"eval", "clustering experiment: the seed's Table 1 (eval clustering)", &runEval, kUsage});
+    {"eval", "Table 1 (eval clustering); what each user gets from a run (eval welfare)", &runEval,
+     kUsage});
 
 }  // namespace
 }  // namespace prec::cli

@@ -1,0 +1,37 @@
+#pragma once
+// What each user gets from a trained run: every served cluster's policy is rolled out
+// (seeded), E[phi] per policy, u_i = w_i . E[phi] under the policy of the cluster that serves
+// user i (the bundle's manifest), and the run's welfare. Ground truth (w) comes from the
+// scripted users' label file; the run itself never saw it.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "eval/welfare.h"
+
+namespace prec::eval {
+
+struct RunWelfare {
+  std::string run_id, env;
+  int k = 0;
+  std::vector<int> served;                 // cluster indices with a policy
+  std::vector<ExpectedDescriptors> phi;    // per served cluster, in `served` order
+  std::vector<std::string> user_ids;       // the truth file's users, in its order
+  std::vector<int> cluster_of_user;        // per user
+  Eigen::VectorXd utilities;               // per user
+  Welfare welfare;
+};
+
+// `bundle_dir` holds the run's bundle (manifest.json names each cluster's users and policy
+// file); `truth_path` is the label file with ground_truth/. Throws prec::Error naming the user
+// when a user of the truth file is served by no cluster, or the file when one is unreadable.
+RunWelfare evaluateRunWelfare(const std::string& bundle_dir, const std::string& truth_path,
+                              const EvalConfig& config, const users::DescriptorConfig& descriptors,
+                              std::uint64_t seed);
+
+// The Markdown table of a RunWelfare (per cluster E[phi] and users; the three welfare figures).
+std::string welfareMarkdown(const RunWelfare& w, const std::string& command);
+
+}  // namespace prec::eval
