@@ -9,8 +9,11 @@
 // The machine is shared, so each figure also comes per process-CPU-second (GFLOPS_cpu,
 // pct_peak_cpu against the peak measured the same way): that ratio does not move with load.
 // The peak is measured warm (setBlasThreads runs nn::warmBlas first; a cold OpenBLAS on AVX2
-// runs single-thread sgemm 2-3.5x slow) and is the best 256^3 figure of the run. A step
-// above 100% of it means the peak is wrong: that run fails and the program exits 1.
+// runs single-thread sgemm 2-3.5x slow) and is the best 256^3 figure of the run (measured
+// before the runs, by BM_SgemmPeak256, and again after any run that beats it). A step
+// above 100% of it means the peak is wrong: that run fails and the program exits 1. The wall
+// ratio compares moments of different load, so it fails only on a quiet machine (1-minute
+// load average below kQuietLoad); on a loaded one it prints a warning instead.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -36,6 +39,16 @@ struct Peak {
 };
 std::map<int, Peak> gPeak;            // BLAS threads -> best measured 256^3 sgemm
 std::vector<std::string> gAbovePeak;  // runs that beat the peak (a measurement error)
+constexpr double kQuietLoad = 0.5;
+
+double load1() {
+  double l = -1;
+  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &l) != 1) l = -1;
+    std::fclose(f);
+  }
+  return l;
+}
 
 double cpuSeconds() {
   timespec t;
@@ -77,19 +90,36 @@ void report(benchmark::State& state, const char* bench, double flopsPerIter, con
   const double flops = flopsPerIter * double(state.iterations());
   const double wall = std::chrono::duration<double>(Clock::now() - start.wall).count();
   const double cpu = cpuSeconds() - start.cpu;
-  const double pct = 100.0 * flops / wall / 1e9 / gPeak[threads].wall;
-  const double pct_cpu = 100.0 * flops / cpu / 1e9 / gPeak[threads].cpu;
+  Peak& peak = gPeak[threads];
+  if (flops / wall / 1e9 > peak.wall || flops / cpu / 1e9 > peak.cpu) {
+    // Above the peak: measure it again now (the shared host's clock and load drift), keep the
+    // best, and judge against that.
+    for (int trial = 0; trial < 3; ++trial) {
+      const Peak p = sgemmGflops(threads, 0.1);
+      peak.wall = std::max(peak.wall, p.wall);
+      peak.cpu = std::max(peak.cpu, p.cpu);
+    }
+  }
+  const double pct = 100.0 * flops / wall / 1e9 / peak.wall;
+  const double pct_cpu = 100.0 * flops / cpu / 1e9 / peak.cpu;
   state.counters["GFLOPS"] = flops / wall / 1e9;
   state.counters["pct_peak"] = pct;
   state.counters["GFLOPS_cpu"] = flops / cpu / 1e9;
   state.counters["pct_peak_cpu"] = pct_cpu;
   state.counters["threads"] = threads;
-  if (pct > 100.0 || pct_cpu > 100.0) {
+  const double load = load1();
+  const bool quiet = load >= 0 && load < kQuietLoad;
+  if (pct_cpu > 100.0 || (pct > 100.0 && quiet)) {
     const std::string what = std::string(bench) + " (" + std::to_string(threads) +
                              " threads): " + std::to_string(pct) + "% of peak (" +
                              std::to_string(pct_cpu) + "% per CPU-s) is above 100%";
     gAbovePeak.push_back(what);
     state.SkipWithError(what.c_str());
+  } else if (pct > 100.0) {
+    std::fprintf(stderr,
+                 "WARNING: %s (%d threads): %.0f%% of the wall peak at load %.2f: the peak was "
+                 "measured under other load; read pct_peak_cpu (%.0f%%)\n",
+                 bench, threads, pct, load, pct_cpu);
   }
 }
 
