@@ -32,6 +32,7 @@
 #include "learning/learning_test_config.h"
 #include "learning/synthetic_labels_test_support.h"
 #include "nn/blas.h"
+#include "util/load_average.h"
 
 namespace prec::learning {
 namespace {
@@ -42,15 +43,6 @@ double cpuSeconds() {
   timespec t;
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-
-double load1() {
-  double l = -1;
-  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
-    if (std::fscanf(f, "%lf", &l) != 1) l = -1;
-    std::fclose(f);
-  }
-  return l;
 }
 
 double peakRssMb() {
@@ -84,7 +76,7 @@ void BM_GemmPeak(benchmark::State& state) {
   for (auto _ : state) best = std::max(best, sgemmPeakCpu(0.1));
   gPeakCpu = std::max(gPeakCpu, best);
   state.counters["peak_GFLOPS_cpu"] = best;
-  state.counters["load1"] = load1();
+  state.counters["load1"] = loadAverage1();
 }
 BENCHMARK(BM_GemmPeak)->Iterations(5)->Unit(benchmark::kMillisecond);
 
@@ -163,7 +155,7 @@ void BM_EmIteration(benchmark::State& state) {
   state.counters["segments"] = data.numSegments();
   state.counters["cache_MB"] = double(data.features.size()) * sizeof(float) / 1e6;
   state.counters["rss_MB"] = peakRssMb();
-  state.counters["load1"] = load1();
+  state.counters["load1"] = loadAverage1();
 }
 // Distinct (one segment per label) at the three N, then the pool-shaped cache at N = 300.
 BENCHMARK(BM_EmIteration)

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "learning/baselines/clustering_method.h"
+#include "learning/elbo_log_json.h"
 #include "learning/prec_fit.h"
 
 namespace prec::learning {
@@ -24,15 +25,7 @@ class PrecClustering : public ClusteringMethod {
   }
 
   std::string diagnosticsJson() const override {
-    nlohmann::ordered_json log = nlohmann::ordered_json::array();
-    for (const ElboRecord& r : log_)
-      log.push_back({{"iteration", r.iteration},
-                     {"phase", r.phase},
-                     {"elbo", r.elbo},
-                     {"non_empty", r.non_empty},
-                     {"reassigned", r.reassigned},
-                     {"loss", r.loss}});
-    return nlohmann::ordered_json{{"elbo_log", log}}.dump();
+    return nlohmann::ordered_json{{"elbo_log", elboLogJson(log_)}}.dump();
   }
 
  private:

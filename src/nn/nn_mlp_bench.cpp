@@ -29,6 +29,7 @@
 #include "nn/ensemble.h"
 #include "nn/losses.h"
 #include "nn/mlp.h"
+#include "util/load_average.h"
 
 namespace prec::nn {
 namespace {
@@ -40,15 +41,6 @@ struct Peak {
 std::map<int, Peak> gPeak;            // BLAS threads -> best measured 256^3 sgemm
 std::vector<std::string> gAbovePeak;  // runs that beat the peak (a measurement error)
 constexpr double kQuietLoad = 0.5;
-
-double load1() {
-  double l = -1;
-  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
-    if (std::fscanf(f, "%lf", &l) != 1) l = -1;
-    std::fclose(f);
-  }
-  return l;
-}
 
 double cpuSeconds() {
   timespec t;
@@ -107,7 +99,7 @@ void report(benchmark::State& state, const char* bench, double flopsPerIter, con
   state.counters["GFLOPS_cpu"] = flops / cpu / 1e9;
   state.counters["pct_peak_cpu"] = pct_cpu;
   state.counters["threads"] = threads;
-  const double load = load1();
+  const double load = loadAverage1();
   const bool quiet = load >= 0 && load < kQuietLoad;
   if (pct_cpu > 100.0 || (pct > 100.0 && quiet)) {
     const std::string what = std::string(bench) + " (" + std::to_string(threads) +
