@@ -12,8 +12,14 @@
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
   <depend>diagnostic_updater</depend>
+  <depend>visualization_msgs</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
 
   <exec_depend>rospy</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <test_depend>rostest</test_depend>
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "data/collector_config.h"
+#include "deploy/policy_server_config.h"
 #include "learning/baselines/clustering_method.h"
 #include "learning/leaky_em.h"
 #include "learning/reward_heads.h"
@@ -101,6 +102,8 @@ FileLoaders loadersFor(const fs::path& file) {
   if (name == "collector.yaml")
     return {{}, [](const ConfigSection& s) { data::collectorConfigFrom(s); }};
   if (name == "sim.yaml") return {{}, [](const ConfigSection& s) { world::simConfigFrom(s); }};
+  if (name == "policy_server.yaml")
+    return {{}, [](const ConfigSection& s) { deploy::policyServerConfigFrom(s); }};
   if (name == "scripted_users.yaml")
     return {{}, [](const ConfigSection& s) { users::scriptedUsersConfigFrom(s); }};
   return {runConfigLoaders(), {}};  // paper.yaml, quick.yaml, ci.yaml, experiments/*
