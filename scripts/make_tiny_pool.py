@@ -13,7 +13,7 @@ import json
 import h5py
 import numpy as np
 
-OBS_DIM, ACT_DIM, NQ, NV = 11, 3, 6, 6  # Hopper (FACTS.md)
+OBS_DIM, ACT_DIM, NQ, NV = 11, 3, 6, 6  # Hopper (docs/robots.md)
 
 
 def main():

@@ -1,4 +1,4 @@
-// Every validation rule of issue 2, each with a passing and a failing case.
+// Every label validation rule (docs/collector.md), each with a passing and a failing case.
 #include <gtest/gtest.h>
 
 #include <limits>

@@ -1,6 +1,6 @@
 #pragma once
-// Every rule a label must pass before it is stored (issue 2). A failure names the field and the
-// value; reason codes are the field names so the collector can count rejects by reason.
+// Every rule a label must pass before it is stored (docs/collector.md). A failure names the field
+// and the value; reason codes are the field names so the collector can count rejects by reason.
 #include <optional>
 #include <string>
 

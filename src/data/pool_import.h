@@ -1,5 +1,5 @@
 #pragma once
-// Imports D4RL and Minari HDF5 files (layouts in shared FACTS.md) into a Pool, so users
+// Imports D4RL and Minari HDF5 files (layouts in docs/pools.md, Import) into a Pool, so users
 // who have those datasets can run PREC on them. Imported episodes carry the tier given in
 // the options (default unknown, 255), since neither format records the behaviour tier.
 #include <string>

@@ -1,7 +1,7 @@
 // One SPR epoch (paper sizes: encoder 14-256-256-128 dropout 0.1, predictor 128-256-11, AdamW,
 // batch 1024) on 100k random transitions with Hopper's dims (obs 11, act 3), the same work
-// as `shared/peers/iql_step_torch.py spr`. Reports wall seconds per epoch (the figure compared
-// with the peer) and process CPU seconds (robust on a shared machine).
+// as the PyTorch peer's `iql_step_torch.py spr`. Reports wall seconds per epoch (the figure
+// compared with the peer) and process CPU seconds (robust on a shared machine).
 #include <benchmark/benchmark.h>
 
 #include <ctime>

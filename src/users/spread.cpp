@@ -16,7 +16,7 @@ std::vector<double> column(const Eigen::MatrixXd& m, int c) {
   return std::vector<double>(m.col(c).data(), m.col(c).data() + m.rows());
 }
 
-// Mean forward velocity of a segment (obs index of vx, per FACTS.md layouts).
+// Mean forward velocity of a segment (obs index of vx: the root_velocity range, docs/robots.md).
 double meanForwardSpeed(const data::Pool& pool, std::int64_t j) {
   const SegmentView v = segmentView(pool, j);
   const int vx = forwardVelocityIndex(pool.env);

@@ -1,5 +1,5 @@
 #pragma once
-// The descriptor-spread check of issue 3: over a pool's segments each component needs
+// The descriptor-spread check (docs/users.md): over a pool's segments each component needs
 // std >= 0.15 and a 5th-95th percentile range >= 0.5, and every pairwise |corr| <= 0.8.
 #include <array>
 #include <string>
