@@ -5,7 +5,7 @@
 # The trained policies are the planner's priors (config/pools.yaml `prior:`). Committed:
 # data/priors/hopper.yaml (these settings), hopper.medium.yaml (--iterations 100),
 # halfcheetah.yaml and ant.yaml (these settings). walker2d has
-# none: ARS with these and two other settings stayed under ~500 return (docs/pools.md), so its
+# none: ARS with these and two other settings stayed under ~500 return (docs/results-pools.md), so its
 # tiers plan without a prior.
 hopper:      {iterations: 400, directions: 8,  top: 4,  step: 0.01,  noise: 0.025, reward_shift: 1.0, max_steps: 1000}
 walker2d:    {iterations: 300, directions: 40, top: 30, step: 0.03,  noise: 0.025, reward_shift: 1.0, max_steps: 1000}
