@@ -38,6 +38,6 @@ latency_buckets_us: [10, 20, 50, 100, 200, 500, 1000, 5000]
 # cluster_map: frame of the markers, metres per map unit (the simplex has side 1), height of
 # the map plane and sphere diameter (m). The map sits beside the robot, in the world frame.
 map_frame: world
-map_scale: 1.5
+map_scale: 3.0
 map_height: 1.5
-sphere_diameter: 0.08
+sphere_diameter: 0.1

@@ -11,10 +11,14 @@
   <arg name="accepted_bundle_dir" default="policy_server/accepted_bundle"/>
   <arg name="label_store" default="" doc="collector's SQLite store; empty = request labels only"/>
   <arg name="manager" default="" doc="nodelet manager to load into; empty = its own process"/>
+  <arg name="observation" default="observation" doc="the sim's observation topic"/>
+  <arg name="action" default="action" doc="the sim's action topic"/>
   <arg name="output" default="screen"/>
   <group if="$(eval manager == '')">
     <node pkg="prec_server" type="policy_server_node" name="policy_server" output="$(arg output)"
           required="true">
+      <remap from="observation" to="$(arg observation)"/>
+      <remap from="action" to="$(arg action)"/>
       <rosparam command="load" file="$(dirname)/../config/policy_server.yaml"/>
       <param name="bundle_dir" value="$(arg bundle_dir)"/>
       <rosparam param="public_keys" subst_value="true">[$(arg public_key)]</rosparam>
@@ -26,6 +30,8 @@
   <group unless="$(eval manager == '')">
     <node pkg="nodelet" type="nodelet" name="policy_server" output="$(arg output)"
           args="load prec_server/PolicyServerNodelet $(arg manager)" required="true">
+      <remap from="observation" to="$(arg observation)"/>
+      <remap from="action" to="$(arg action)"/>
       <rosparam command="load" file="$(dirname)/../config/policy_server.yaml"/>
       <param name="bundle_dir" value="$(arg bundle_dir)"/>
       <rosparam param="public_keys" subst_value="true">[$(arg public_key)]</rosparam>

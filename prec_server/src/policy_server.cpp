@@ -357,7 +357,7 @@ void PolicyServer::publishMap() {
     t.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
     t.pose.position.z += config_.sphere_diameter * 1.5;
     t.scale.x = t.scale.y = 0;
-    t.scale.z = config_.sphere_diameter * (active ? 1.2 : 0.8);
+    t.scale.z = config_.sphere_diameter * (active ? 1.0 : 0.6);
     t.color.r = t.color.g = t.color.b = 1;
     t.text = (active ? "> " : "") + p.user_id + " (c" + std::to_string(p.cluster) + ")";
     array.markers.push_back(t);
