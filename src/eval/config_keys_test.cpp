@@ -18,6 +18,7 @@
 #include "learning/leaky_em.h"
 #include "learning/reward_heads.h"
 #include "learning/spr.h"
+#include "pipeline/learner_config.h"
 #include "users/descriptors.h"
 #include "users/noise.h"
 #include "users/preference_dists.h"
@@ -102,6 +103,8 @@ FileLoaders loadersFor(const fs::path& file) {
   if (name == "collector.yaml")
     return {{}, [](const ConfigSection& s) { data::collectorConfigFrom(s); }};
   if (name == "sim.yaml") return {{}, [](const ConfigSection& s) { world::simConfigFrom(s); }};
+  if (name == "learner.yaml")
+    return {{}, [](const ConfigSection& s) { pipeline::learnerConfigFrom(s); }};
   if (name == "policy_server.yaml")
     return {{}, [](const ConfigSection& s) { deploy::policyServerConfigFrom(s); }};
   if (name == "scripted_users.yaml")
