@@ -23,6 +23,7 @@
 #include <optional>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -182,7 +183,9 @@ struct Job {
   TrainRequest request;
   std::atomic<bool> cancel{false};
   std::mutex mutex;
-  std::optional<TrainProgress> progress;  // not yet sent as feedback
+  // Not yet sent as feedback: the latest progress of each stage reported since the last send,
+  // so throttling drops updates within a stage but never a whole (short) stage.
+  std::vector<TrainProgress> progress;
   TrainProgress last_progress;
   bool finished = false;
   bool cancelled = false;
@@ -272,7 +275,11 @@ class LearnerNode {
           job->request,
           [job](const TrainProgress& p) {
             std::lock_guard<std::mutex> lock(job->mutex);
-            job->progress = p;
+            auto& pending = job->progress;
+            if (!pending.empty() && pending.back().stage == p.stage)
+              pending.back() = p;
+            else
+              pending.push_back(p);
           },
           &job->cancel);
     } catch (const prec::Cancelled& e) {
@@ -291,14 +298,14 @@ class LearnerNode {
   // Main thread, at feedback_rate: sends the latest progress, and the outcome once there is one.
   void poll() {
     if (!job_) return;
-    std::optional<TrainProgress> p;
+    std::vector<TrainProgress> pending;
     bool finished;
     {
       std::lock_guard<std::mutex> lock(job_->mutex);
-      p.swap(job_->progress);
+      pending.swap(job_->progress);
       finished = job_->finished;
     }
-    if (p) {
+    for (const TrainProgress* p = pending.data(); p != pending.data() + pending.size(); ++p) {
       job_->last_progress = *p;
       prec_msgs::LearnFeedback f;
       f.stage = p->stage;
