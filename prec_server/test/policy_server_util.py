@@ -21,17 +21,22 @@ def run(args, **kw):
     subprocess.run(args, check=True, env=env, stdout=subprocess.DEVNULL, **kw)
 
 
-def train_bundle(work, dist='three_groups', users=12, k=2, seed=0):
+def sample_users(out, dist, users, labels, seed, pool=TINY_POOL):
+    """`prec users sample` (noise 0): scripted users' labels with their ground truth."""
+    run([PREC, 'users', 'sample', '--env', 'hopper', '--dist', dist, '--noise', '0', '--seed',
+         str(seed), '--pool', pool, '--out', out, '--users', str(users), '--labels', str(labels),
+         '--config', os.path.join(ROOT, 'config')])
+    return out
+
+
+def train_bundle(work, dist='three_groups', users=12, k=2, seed=0, pool=TINY_POOL, labels=6):
     """Keys, scripted labels and `prec train` at the tiny scale; returns (bundle dir, keys dir)."""
     keys = os.path.join(work, 'keys')
     run([PREC, 'keys', 'generate', '--out', keys])
-    labels = os.path.join(work, 'labels.h5')
-    run([PREC, 'users', 'sample', '--env', 'hopper', '--dist', dist, '--noise', '0', '--seed',
-         str(seed), '--pool', TINY_POOL, '--out', labels, '--users', str(users), '--labels', '6',
-         '--config', os.path.join(ROOT, 'config')])
+    labels_file = sample_users(os.path.join(work, 'labels.h5'), dist, users, labels, seed, pool)
     sign = '{deploy: {signing_key: %s/prec_signing.key, public_keys: [%s/prec_signing.pub]}}' % (
         keys, keys)
-    run([PREC, 'train', '--env', 'hopper', '--k', str(k), '--pool', TINY_POOL, '--labels', labels,
+    run([PREC, 'train', '--env', 'hopper', '--k', str(k), '--pool', pool, '--labels', labels_file,
          '--out', os.path.join(work, 'run'), '--config', CI_CONFIG, '--set', sign, '--quiet'])
     return os.path.join(work, 'run', 'bundle'), keys
 
