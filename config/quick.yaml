@@ -1,4 +1,6 @@
-# Demo scale: same method as paper.yaml, smaller budgets so `make demo` ends in minutes.
+# Demo scale: same method and the same validation gate as paper.yaml, smaller budgets so
+# `make demo` ends in minutes (docs/iql.md has the measured effect of the IQL budget).
 base: paper.yaml
 spr: {epochs: 5}
-iql: {steps: 5000}
+em: {init_epochs: 3, iterations: 4, epochs_per_iteration: 2}
+iql: {steps: 3000}
