@@ -9,7 +9,7 @@ import unittest
 
 import rospy
 import rostest
-from actionlib_msgs.msg import GoalStatus
+from diagnostic_msgs.msg import DiagnosticArray
 
 sys.path.insert(0, os.path.dirname(__file__))
 import learner_test_util as u  # noqa: E402
@@ -61,6 +61,19 @@ class BadGoal(unittest.TestCase):
 
     def test_run_id_not_a_plain_name(self):
         self.rejected(["run_id: '../escape'"], run_id='../escape')
+
+    def test_zy_diagnostics_count_the_rejected_goals(self):
+        values = {}
+
+        def on_diagnostics(msg):
+            for st in msg.status:
+                if st.name.endswith(': learner'):
+                    values.update({kv.key: kv.value for kv in st.values})
+        sub = rospy.Subscriber('/diagnostics', DiagnosticArray, on_diagnostics)
+        u.wait(lambda: values.get('goals_rejected') == '8', 10,
+               'diagnostics goals_rejected = 8 (the eight bad goals above)')
+        sub.unregister()
+        self.assertIn('rejected:', values['last_verdict'])
 
     def test_zz_still_serves_a_good_goal_afterwards(self):
         # A good goal after the rejections is accepted: the node kept running.

@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """A Learn goal cancelled mid-IQL ends PREEMPTED with its checkpoints on disk; a new goal with
 the same run id resumes from them (no SPR again, progress starts where it stopped) and
-succeeds with a validated, published bundle."""
+succeeds with a validated, published bundle. SIGINT mid-run stops the run (ABORTED, its
+checkpoints kept) and the node exits cleanly."""
 import os
+import signal
 import sys
 import tempfile
 import unittest
@@ -49,6 +51,24 @@ class CancelResume(unittest.TestCase):
             self.assertGreater(second.feedback[0].progress, 0.08)
             u.wait(lambda: bundles, 10, 'the published bundle')
             self.assertEqual(bundles[-1].run_id, 'cancelled')
+        finally:
+            u.stop(learner)
+
+    def test_sigint_cancels_the_run_and_exits(self):
+        work = tempfile.mkdtemp(prefix='prec_learner_sigint_')
+        _, signing = u.make_keys(work)
+        u.wait_for_labels(36)
+        learner = u.start_learner(work, rospy.get_param('~db_path'), STEPS % signing)
+        try:
+            goal = u.Goal(k=2, env='hopper', run_id='interrupted')
+            u.wait(lambda: 'iql' in goal.stages(), 120, 'IQL feedback')
+            learner.send_signal(signal.SIGINT)
+            state, result, text = goal.finish(30)
+            self.assertEqual(u.STATE[state], 'ABORTED', text)
+            self.assertIn('shut down', result.verdict)
+            self.assertEqual(learner.wait(30), 0)
+            iql = os.listdir(os.path.join(work, 'runs', 'interrupted', 'iql'))
+            self.assertTrue([f for f in iql if f.endswith('.ckpt')], iql)
         finally:
             u.stop(learner)
 
