@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The policy server refuses tampered bundles (a flipped byte, unsigned, signed by a wrong key)
 with their reason and keeps serving actions from the old one; bad observations (NaN, wrong
-size) and AssignUser requests with malformed or too few labels get a reason, without a crash."""
+size) and AssignUser requests with malformed or too few labels get a reason, without a crash;
+a restarted server serves the last accepted bundle again."""
 import json
 import math
 import os
@@ -144,6 +145,19 @@ class PolicyServerRefusals(unittest.TestCase):
         self.assertEqual(res.labels_used, 3)
         self.assertEqual(len(res.suggested_segments), 2)
         self.assertFalse(set(res.suggested_segments) & {'0', '1', '2'})
+
+    def test_7_restart_reloads_the_accepted_bundle(self):
+        self.server.terminate()
+        self.server.wait(10)
+        with self.diag.cond:
+            self.diag.values = {}
+        type(self).server = util.start_server(self.work, '', self.keys)  # no bundle_dir
+        self.assertTrue(self.diag.wait_for(lambda v: v.get('bundle run_id') == self.run_id, 60),
+                        'the restarted server did not reload the accepted bundle')
+        self.assertEqual(self.diag.values['bundle dir'], os.path.join(self.work, 'accepted'))
+        res = rospy.ServiceProxy('/set_active_user', SetActiveUser)(user_id='user01')
+        self.assertTrue(res.success, res.message)
+        self.assertTrue(self.act([0.0] * OBS_DIM))
 
 
 if __name__ == '__main__':
