@@ -10,6 +10,6 @@ target_link_libraries(prec_server_nodelets ${catkin_LIBRARIES} prec_core)
 add_dependencies(prec_server_nodelets ${catkin_EXPORTED_TARGETS})
 prec_set_flags(prec_server_nodelets)
 # nodes/*.cpp become executables, test/*.test become rostests (see prec_flags.cmake).
-# The rostests run the sim node next to the server.
-set(PREC_EXTRA_TEST_DEPENDENCIES prec_sim_nodelets sim_node)
+# The policy-server rostests train their bundle with the prec CLI.
+set(PREC_EXTRA_TEST_DEPENDENCIES prec)
 prec_add_nodes_and_rostests(prec_server_nodelets prec_core)
