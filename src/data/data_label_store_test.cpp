@@ -140,6 +140,21 @@ TEST(LabelStore, MustExistDoesNotCreate) {
   EXPECT_EQ(LabelStore(dir.file("made.db"), LabelStore::Open::kMustExist).count(), 0u);
 }
 
+TEST(LabelStore, AReaderSeesTheWritersCommitsAndCannotWrite) {
+  ScratchDir dir;
+  const std::string db = dir.file("labels.db");
+  EXPECT_THROW(LabelStore(db, LabelStore::Open::kReadOnly), Error);  // missing
+  EXPECT_FALSE(std::filesystem::exists(db));
+  LabelStore writer(db);
+  writer.commit({validLabel("a", "u1")});
+  LabelStore reader(db, LabelStore::Open::kReadOnly);
+  EXPECT_EQ(reader.count(), 1u);
+  writer.commit({validLabel("b", "u2")});  // the writer keeps writing beside the reader
+  EXPECT_EQ(reader.count(), 2u);
+  EXPECT_THROW(reader.commit({validLabel("c", "u3")}), Error);
+  EXPECT_EQ(writer.count(), 2u);
+}
+
 TEST(LabelStore, RefusesAFileThatIsNotADatabase) {
   ScratchDir dir;
   const std::string path = dir.file("junk.db");

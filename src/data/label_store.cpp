@@ -89,8 +89,9 @@ int bindFloats(sqlite3_stmt* s, int col, const std::vector<float>& v) {
 }  // namespace
 
 LabelStore::LabelStore(const std::string& path, Open mode) : path_(path) {
-  const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_FULLMUTEX |
-                    (mode == Open::kCreate ? SQLITE_OPEN_CREATE : 0);
+  const bool read_only = mode == Open::kReadOnly;
+  const int flags = (read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE) |
+                    SQLITE_OPEN_FULLMUTEX | (mode == Open::kCreate ? SQLITE_OPEN_CREATE : 0);
   if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
     const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
@@ -100,6 +101,12 @@ LabelStore::LabelStore(const std::string& path, Open mode) : path_(path) {
   try {
     sqlite3_busy_timeout(db_, kBusyTimeoutMs);
     const std::string found = scalar("PRAGMA user_version");
+    if (read_only) {  // a reader changes nothing: the writer made the schema
+      if (found != std::to_string(kSchemaVersion))
+        throw Error(msg("label store ", path, ": schema version ", found, " is not ", kSchemaVersion,
+                        " (not a label store, or never opened by a collector)"));
+      return;
+    }
     if (found != "0" && found != std::to_string(kSchemaVersion)) {
       throw Error(
           msg("label store ", path, ": schema version ", found, " is not ", kSchemaVersion));
@@ -145,6 +152,7 @@ void LabelStore::fail(const std::string& what) const {
 
 std::vector<bool> LabelStore::commit(const std::vector<CollectedLabel>& labels) {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (!insert_) throw Error(msg("label store ", path_, ": opened read-only, cannot commit"));
   std::vector<bool> stored;
   stored.reserve(labels.size());
   exec("BEGIN IMMEDIATE");

@@ -21,9 +21,11 @@ namespace prec::data {
 
 class LabelStore {
  public:
-  enum class Open { kCreate, kMustExist };
+  // kReadOnly: a reader beside the collector (the learner): WAL lets it read while the
+  // collector writes; commit() on it throws.
+  enum class Open { kCreate, kMustExist, kReadOnly };
   // Opens (or, with kCreate, creates) the database. Throws prec::Error naming the path when it
-  // is missing (kMustExist), not a database of ours, or cannot be opened.
+  // is missing (kMustExist, kReadOnly), not a database of ours, or cannot be opened.
   explicit LabelStore(const std::string& path, Open mode = Open::kCreate);
   ~LabelStore();
   LabelStore(const LabelStore&) = delete;

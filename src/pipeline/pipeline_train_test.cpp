@@ -6,7 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -189,6 +191,38 @@ TEST_F(PipelineTrain, KilledMidIqlResumesToBitIdenticalPolicies) {
   EXPECT_EQ(b.assignment, a.assignment);
   for (int c = 0; c < 2; ++c)
     EXPECT_EQ(bytes(RunDir(whole.run_dir).policy(c)), bytes(dir.policy(c))) << "cluster " << c;
+}
+
+TEST_F(PipelineTrain, CancelledMidIqlStopsSoonAndResumesBitIdentically) {
+  // No step checkpoint inside the run: the cancel itself must checkpoint where it stopped.
+  const std::string kSteps = "{iql: {steps: 600, checkpoint_every: 0, hidden: [64, 64]}, " + signing_ + "}";
+  TrainRequest whole = request("whole");
+  whole.config_yaml = kSteps;
+  train(whole);
+
+  TrainRequest cancelled = request("cancelled");
+  cancelled.config_yaml = kSteps;
+  std::atomic<bool> cancel{false};
+  long step_at_cancel = -1, last_step = -1;
+  EXPECT_THROW(train(cancelled,
+                     [&](const TrainProgress& p) {
+                       if (p.stage != "iql") return;
+                       last_step = std::lround(p.stage_progress * 600);
+                       if (p.cluster == 0 && last_step >= 200 && !cancel) {
+                         step_at_cancel = last_step;
+                         cancel = true;
+                       }
+                     },
+                     &cancel),
+               Cancelled);
+  ASSERT_GE(step_at_cancel, 200);
+  EXPECT_LT(last_step, step_at_cancel + 300) << "the cancel was not seen within a few slices";
+  EXPECT_TRUE(fs::exists(RunDir(cancelled.run_dir).iqlCheckpoint(0)));
+  cancelled.resume = true;
+  train(cancelled);
+  for (int c = 0; c < 2; ++c)
+    EXPECT_EQ(bytes(RunDir(whole.run_dir).policy(c)), bytes(RunDir(cancelled.run_dir).policy(c)))
+        << "cluster " << c;
 }
 
 }  // namespace

@@ -39,6 +39,8 @@ namespace {
 constexpr double kSprShare = 0.04, kEmShare = 0.03, kRelabelShare = 0.01, kIqlShare = 0.90;
 // Seed stream of the held-out label split (derived from em.seed).
 constexpr std::uint64_t kHeldOutStream = 11;
+// IQL steps between two looks at the cancel flag, and between two progress reports.
+constexpr long kCancelSlice = 100, kReportEvery = 100;
 // IQL trainer threads: both cores, one BLAS thread each.
 constexpr int kIqlWorkers = 2;
 // Transitions per encoder/heads pass when relabelling.
@@ -52,7 +54,7 @@ Config effectiveConfig(const TrainRequest& r) {
 
 data::LabelSet requestLabels(const TrainRequest& r) {
   if (!r.labels_db.empty()) {
-    const data::LabelStore store(r.labels_db, data::LabelStore::Open::kMustExist);
+    const data::LabelStore store(r.labels_db, data::LabelStore::Open::kReadOnly);
     data::LabelSet set = data::labelSetFromStore(store);
     set.meta.env = r.env;
     return set;
@@ -192,13 +194,23 @@ void iqlStage(Run& run, const std::vector<std::vector<float>>& rewards,
     cfg.seed = nn::deriveSeed(run.cfg.iql.seed, static_cast<std::uint64_t>(c));
     policy::IqlTrainer trainer(policy::iqlDatasetFrom(run.pool, rewards[c]), cfg);
     if (fs::exists(run.dir.iqlCheckpoint(c))) trainer.loadCheckpoint(run.dir.iqlCheckpoint(c).string());
+    auto save = [&] {
+      writeAtomically(run.dir.iqlCheckpoint(c),
+                      [&](const std::string& tmp) { trainer.saveCheckpoint(tmp); });
+    };
+    // Steps run in short slices so a cancel is seen within kCancelSlice steps; the trainer's
+    // state after any step resumes bit for bit, so a cancel checkpoints where it stopped.
     while (trainer.stepsDone() < steps) {
-      checkCancel(run.cancel, msg("iql of cluster ", c));
-      const long chunk = std::min(every - trainer.stepsDone() % every, steps - trainer.stepsDone());
-      long last_report = trainer.stepsDone();
-      trainer.runSteps(chunk, [&](long step, const policy::IqlLosses& l) {
-        if (step - last_report < 100 && step < steps) return;
-        last_report = step;
+      if (run.cancel && run.cancel->load()) {
+        save();
+        checkCancel(run.cancel, msg("iql of cluster ", c));
+      }
+      const long to_boundary = every - trainer.stepsDone() % every;
+      const long slice = std::min({kCancelSlice, to_boundary, steps - trainer.stepsDone()});
+      trainer.runSteps(slice);
+      const long step = trainer.stepsDone();
+      if (step % kReportEvery == 0 || step == steps) {
+        const policy::IqlLosses& l = trainer.lastLosses();
         double f;
         {
           std::lock_guard<std::mutex> lock(done_mutex);
@@ -208,10 +220,8 @@ void iqlStage(Run& run, const std::vector<std::vector<float>>& rewards,
         run.progress.report("iql", c, f, double(step) / steps, l.value + l.q + l.actor,
                             msg("cluster ", c, " step ", step, "/", steps, "  V ", l.value, "  Q ",
                                 l.q, "  actor ", l.actor));
-        if (run.cancel && run.cancel->load()) return;
-      });
-      writeAtomically(run.dir.iqlCheckpoint(c),
-                      [&](const std::string& tmp) { trainer.saveCheckpoint(tmp); });
+      }
+      if (step % every == 0 && step < steps) save();
     }
     writeAtomically(run.dir.policy(c), [&](const std::string& tmp) { trainer.policy().save(tmp); });
     run.timer.add(msg("iql_cluster_", c), secondsSince(t0));
