@@ -126,6 +126,7 @@ std::string PolicyServer::tryServe(const std::string& dir, bool persist) {
   std::lock_guard<std::mutex> lock(mutex_);
   bundle_ = next;
   table_.reset(bundle_->manifest.k, bundle_->manifestUsers());
+  applyAssignment();
   resolveActive();
   if (map_pub_) publishMap();
   ROS_INFO("policy_server: serving bundle %s (run %s, k %d, %zu policies; %s)", dir.c_str(),
@@ -185,21 +186,28 @@ void PolicyServer::onBundle(const prec_msgs::PolicyBundle::ConstPtr& msg) {
 
 void PolicyServer::onClusterAssignment(const prec_msgs::ClusterAssignment::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!bundle_) return;
-  if (!msg->run_id.empty() && msg->run_id != bundle_->manifest.run_id) {
-    ROS_WARN("policy_server: cluster_assignment of run %s ignored: serving run %s",
-             msg->run_id.c_str(), bundle_->manifest.run_id.c_str());
+  assignment_ = msg;
+  applyAssignment();
+  resolveActive();
+  publishMap();
+}
+
+void PolicyServer::applyAssignment() {
+  if (!bundle_ || !assignment_) return;
+  const prec_msgs::ClusterAssignment& m = *assignment_;
+  if (!m.run_id.empty() && m.run_id != bundle_->manifest.run_id) {
+    ROS_INFO(
+        "policy_server: cluster_assignment of run %s kept until its bundle is served "
+        "(serving run %s)",
+        m.run_id.c_str(), bundle_->manifest.run_id.c_str());
     return;
   }
   try {
-    std::vector<unsigned> clusters(msg->clusters.begin(), msg->clusters.end());
-    table_.apply(static_cast<int>(msg->k), msg->user_ids, clusters, msg->responsibilities);
+    std::vector<unsigned> clusters(m.clusters.begin(), m.clusters.end());
+    table_.apply(static_cast<int>(m.k), m.user_ids, clusters, m.responsibilities);
   } catch (const std::exception& e) {
     ROS_ERROR("policy_server: cluster_assignment ignored: %s", e.what());
-    return;
   }
-  resolveActive();
-  publishMap();
 }
 
 void PolicyServer::onUserWeights(const prec_msgs::UserWeights::ConstPtr& msg) {

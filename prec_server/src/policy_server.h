@@ -70,6 +70,8 @@ class PolicyServer {
   bool onSetActiveUser(prec_msgs::SetActiveUser::Request& req,
                        prec_msgs::SetActiveUser::Response& res);
   void refuse(const std::string& reason);
+  // With mutex_ held: applies the learner's last cluster_assignment if it is of the served run.
+  void applyAssignment();
   void resolveActive();  // with mutex_ held: the active user's policy index, or -1
   void publishMap();     // with mutex_ held
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
@@ -87,6 +89,8 @@ class PolicyServer {
   std::mutex mutex_;
   std::shared_ptr<deploy::ServedBundle> bundle_;
   deploy::UserTable table_;
+  // The learner's last table: kept, because it may arrive while its bundle is still loading.
+  prec_msgs::ClusterAssignment::ConstPtr assignment_;
   std::map<std::string, Eigen::Vector3d> weights_;  // scripted users' ground truth (map only)
   std::string active_user_;
   int active_policy_ = -1;

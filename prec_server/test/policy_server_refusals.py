@@ -15,7 +15,7 @@ import unittest
 import nacl.signing
 import rospy
 import rostest
-from prec_msgs.msg import Action, Observation, PreferenceLabel
+from prec_msgs.msg import Action, ClusterAssignment, Observation, PreferenceLabel
 from prec_msgs.srv import AssignUser, SetActiveUser
 
 sys.path.insert(0, os.path.dirname(__file__))
@@ -145,6 +145,25 @@ class PolicyServerRefusals(unittest.TestCase):
         self.assertEqual(res.labels_used, 3)
         self.assertEqual(len(res.suggested_segments), 2)
         self.assertFalse(set(res.suggested_segments) & {'0', '1', '2'})
+
+    def test_6b_learners_table_of_the_served_run_only(self):
+        pub = rospy.Publisher('/cluster_assignment', ClusterAssignment, queue_size=1, latch=True)
+        set_active = rospy.ServiceProxy('/set_active_user', SetActiveUser)
+        pub.publish(ClusterAssignment(run_id='another-run', k=2, user_ids=['from_learner'],
+                                      clusters=[1], responsibilities=[0.1, 0.9]))
+        rospy.sleep(1.0)
+        res = set_active(user_id='from_learner')
+        self.assertFalse(res.success)
+        self.assertIn("'from_learner' is not assigned", res.message)
+        pub.publish(ClusterAssignment(run_id=self.run_id, k=2, user_ids=['from_learner'],
+                                      clusters=[1], responsibilities=[0.1, 0.9]))
+        deadline = rospy.get_time() + 10
+        while not res.success and rospy.get_time() < deadline:
+            rospy.sleep(0.2)
+            res = set_active(user_id='from_learner')
+        self.assertTrue(res.success, res.message)
+        self.assertEqual(res.cluster, 1)
+        self.assertTrue(set_active(user_id='user01').success)
 
     def test_7_restart_reloads_the_accepted_bundle(self):
         self.server.terminate()
