@@ -162,11 +162,15 @@ class Collector1000(unittest.TestCase):
     def test_2_service_and_export(self):
         rospy.wait_for_service("submit_labels", 10)
         submit = rospy.ServiceProxy("submit_labels", SubmitLabels)
-        res = submit([label("svc-1", "svc_user", "2", 0.5), label("ok-000"),
-                      label("svc-2", "svc_user", "2", math.inf)])
-        self.assertEqual([a.status for a in res.acks], [STORED, DUPLICATE, REJECTED])
-        self.assertEqual([a.label_id for a in res.acks], ["svc-1", "ok-000", "svc-2"])
+        # ok-001 replayed with the content it was stored with (u01, segment 1, value 0.5) is a
+        # duplicate; ok-000 replayed with other content (it was stored with an inline segment
+        # and value 0) is a conflict, rejected naming both.
+        res = submit([label("svc-1", "svc_user", "2", 0.5), label("ok-001", "u01", "1", 0.5),
+                      label("svc-2", "svc_user", "2", math.inf), label("ok-000")])
+        self.assertEqual([a.status for a in res.acks], [STORED, DUPLICATE, REJECTED, REJECTED])
+        self.assertEqual([a.label_id for a in res.acks], ["svc-1", "ok-001", "svc-2", "ok-000"])
         self.assertIn("value: inf", res.acks[2].reason)
+        self.assertIn("label_id", res.acks[3].reason)
 
         export = rospy.ServiceProxy("export_labels", ExportLabels)
         with tempfile.TemporaryDirectory() as tmp:
