@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "learning/elbo_log_json.h"
 #include "util/error.h"
 
 namespace prec::pipeline {
@@ -52,15 +53,7 @@ void saveEmCheckpoint(const RunDir& dir, const learning::RewardHeads& heads,
   j["z"] = em.result.z;
   j["gamma"] = matrixJson(em.result.gamma);
   j["log_lik"] = matrixJson(em.result.log_lik);
-  json log = json::array();
-  for (const learning::ElboRecord& r : em.result.elbo_log)
-    log.push_back({{"iteration", r.iteration},
-                   {"phase", r.phase},
-                   {"elbo", r.elbo},
-                   {"non_empty", r.non_empty},
-                   {"reassigned", r.reassigned},
-                   {"loss", r.loss}});
-  j["elbo_log"] = log;
+  j["elbo_log"] = learning::elboLogJson(em.result.elbo_log);
   // The result file is written last: its presence marks the stage as finished.
   writeTextAtomically(dir.emResult(), j.dump(1));
 }
