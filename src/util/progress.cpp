@@ -34,6 +34,11 @@ void ProgressBar::advance(std::uint64_t n) { set(done_ + n); }
 
 void ProgressBar::set(std::uint64_t done) {
   done_ = std::min(done, total_);
+  if (!started_) {
+    started_ = true;
+    base_done_ = done_;
+    start_ = std::chrono::steady_clock::now();
+  }
   draw(false);
 }
 
@@ -59,7 +64,7 @@ void ProgressBar::draw(bool force) {
   }
   last_draw_ = now;
   double elapsed = std::chrono::duration<double>(now - start_).count();
-  double rate = elapsed > 0 ? done_ / elapsed : 0;
+  double rate = elapsed > 0 ? double(done_ - base_done_) / elapsed : 0;
   double eta = rate > 0 ? (total_ - done_) / rate : -1;
   constexpr int kWidth = 30;
   int filled = static_cast<int>(frac * kWidth);

@@ -1,7 +1,8 @@
 #pragma once
 // A terminal progress bar with rate and ETA for long CLI work (pool generation, training).
 // It writes to stderr and redraws at most every 100 ms; when stderr is not a terminal it
-// prints a line every 10% instead, so logs stay readable.
+// prints a line every 10% instead, so logs stay readable. Rate and ETA count the work done
+// since the first update, so a bar that starts part-way (a resumed run) shows this process's rate.
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -28,6 +29,8 @@ class ProgressBar {
   bool tty_;
   bool finished_ = false;
   int last_decile_ = -1;
+  bool started_ = false;        // set by the first update
+  std::uint64_t base_done_ = 0;  // done_ at the first update
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_draw_;
 };
