@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.16)
 project(prec_server)
-find_package(catkin REQUIRED COMPONENTS roscpp std_msgs std_srvs diagnostic_updater prec_msgs prec_core visualization_msgs nodelet pluginlib)
+find_package(catkin REQUIRED COMPONENTS roscpp std_msgs std_srvs diagnostic_updater prec_msgs prec_core prec_ros visualization_msgs nodelet pluginlib)
 catkin_package(LIBRARIES prec_server_nodelets)
 # The policy server as a library: the prec_server/PolicyServerNodelet plugin
 # (nodelet_plugins.xml) and the policy_server_node executable share it.

@@ -7,6 +7,7 @@
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
   <depend>prec_core</depend>
+  <depend>prec_ros</depend>
   <depend>prec_msgs</depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>

@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.16)
 project(prec_sim)
-find_package(catkin REQUIRED COMPONENTS roscpp std_msgs std_srvs diagnostic_updater prec_msgs prec_core sensor_msgs visualization_msgs tf2_ros tf2_msgs geometry_msgs rosgraph_msgs nodelet pluginlib)
+find_package(catkin REQUIRED COMPONENTS roscpp std_msgs std_srvs diagnostic_updater prec_msgs prec_core prec_ros sensor_msgs visualization_msgs tf2_ros tf2_msgs geometry_msgs rosgraph_msgs nodelet pluginlib)
 catkin_package(LIBRARIES prec_sim_nodelets)
 # The sim node as a library: the prec_sim/SimNodelet plugin (nodelet_plugins.xml) and the
 # sim_node executable share it.

@@ -11,7 +11,6 @@
 #include <prec_msgs/PolicyBundle.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
-#include <yaml-cpp/yaml.h>
 
 #include <atomic>
 #include <csignal>
@@ -25,6 +24,7 @@
 #include <thread>
 #include <vector>
 
+#include <prec_ros/param_config.h>
 #include <nlohmann/json.hpp>
 
 #include "deploy/bundle.h"
@@ -49,41 +49,8 @@ void onSignal(int) {
   g_stop = 1;
 }
 
-// A private parameter tree as YAML, so the core's typed loader reads it like a config file.
-YAML::Node yamlOf(XmlRpc::XmlRpcValue& v) {
-  switch (v.getType()) {
-    case XmlRpc::XmlRpcValue::TypeBoolean:
-      return YAML::Node(static_cast<bool&>(v));
-    case XmlRpc::XmlRpcValue::TypeInt:
-      return YAML::Node(static_cast<int&>(v));
-    case XmlRpc::XmlRpcValue::TypeDouble:
-      return YAML::Node(static_cast<double&>(v));
-    case XmlRpc::XmlRpcValue::TypeString:
-      return YAML::Node(static_cast<std::string&>(v));
-    case XmlRpc::XmlRpcValue::TypeArray: {
-      YAML::Node seq(YAML::NodeType::Sequence);
-      for (int i = 0; i < v.size(); ++i) seq.push_back(yamlOf(v[i]));
-      return seq;
-    }
-    case XmlRpc::XmlRpcValue::TypeStruct: {
-      YAML::Node map(YAML::NodeType::Map);
-      for (auto& [key, value] : v) map[key] = yamlOf(value);
-      return map;
-    }
-    default:
-      throw prec::Error("parameter of an unsupported type (date, binary or invalid)");
-  }
-}
-
 prec::pipeline::LearnerConfig readConfig(const ros::NodeHandle& pnh) {
-  XmlRpc::XmlRpcValue params;
-  YAML::Node root(YAML::NodeType::Map);
-  if (ros::param::get(pnh.getNamespace(), params) &&
-      params.getType() == XmlRpc::XmlRpcValue::TypeStruct)
-    root = yamlOf(params);
-  const prec::Config config =
-      prec::Config::parse(YAML::Dump(root), pnh.getNamespace() + " (private parameters)");
-  return prec::pipeline::learnerConfigFrom(config.root());
+  return prec::pipeline::learnerConfigFrom(prec::ros_params::privateConfig(pnh).root());
 }
 
 std::string readWholeFile(const fs::path& path) {

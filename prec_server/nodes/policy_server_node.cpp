@@ -1,11 +1,11 @@
 // policy_server_node: the policy server as its own process. Parameters, topics and services
 // are documented in config/policy_server.yaml; the server itself is src/policy_server.cpp,
 // shared with the prec_server/PolicyServerNodelet nodelet.
+#include <prec_ros/param_config.h>
 #include <ros/ros.h>
 
 #include <exception>
 
-#include "../src/param_config.h"
 #include "../src/policy_server.h"
 #include "deploy/policy_server_config.h"
 

@@ -1,12 +1,12 @@
 // prec_server/PolicyServerNodelet: the policy server inside a nodelet manager, so with the sim
 // nodelet in the same manager observations and actions pass as shared pointers.
 #include <nodelet/nodelet.h>
+#include <prec_ros/param_config.h>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <memory>
 
 #include "deploy/policy_server_config.h"
-#include "param_config.h"
 #include "policy_server.h"
 
 namespace prec::server {
