@@ -70,7 +70,7 @@ int generate(const Flags& f) {
 int import(const Flags& f) {
   if (f.positional().size() != 1)
     throw Error(msg("pool import: expected one input FILE, got ", f.positional().size()));
-  data::ImportOptions o;
+  data::ImportConfig o;
   o.env = f.get("env", "");
   o.tier = data::parseTier(f.get("tier", "unknown"));
   const world::GenerateConfig defaults = world::generateConfigFrom(

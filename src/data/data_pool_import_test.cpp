@@ -89,7 +89,7 @@ TEST(PoolImport, D4rlLayoutGivesEpisodesSegmentsAndNextObservations) {
   std::remove(path.c_str());
 
   path = writeD4rl(true);
-  ImportOptions opts;
+  ImportConfig opts;
   opts.tier = Tier::kExpert;
   p = importD4rl(path, opts);
   EXPECT_FLOAT_EQ(p.next_observations[5], 0.02f * 5);
@@ -114,7 +114,7 @@ TEST(PoolImport, D4rlAmbiguousDimsNeedTheEnvName) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("--env"), std::string::npos) << e.what();
   }
-  ImportOptions opts;
+  ImportConfig opts;
   opts.env = "halfcheetah";
   Pool p = importD4rl(path, opts);  // no timeouts key: one episode to the data end
   EXPECT_EQ(p.episodes.size(), 1u);

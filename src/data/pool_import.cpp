@@ -78,8 +78,8 @@ std::vector<float> readRewards(const H5File& h, const std::string& key, long lon
   return r;
 }
 
-void finish(Pool& p, const ImportOptions& options, const std::string& path) {
-  p.segment_length = options.segment_length;
+void finish(Pool& p, const ImportConfig& config, const std::string& path) {
+  p.segment_length = config.segment_length;
   p.rebuildSegments();
   p.code_version = codeVersion();
   try {
@@ -111,7 +111,7 @@ std::string resolveEnv(const std::string& hint, int obs_dim, int act_dim,
   throw Error(msg(dims, " fit ", both, "; name the env (--env)"));
 }
 
-Pool importD4rl(const std::string& path, const ImportOptions& options) {
+Pool importD4rl(const std::string& path, const ImportConfig& config) {
   H5File h = H5File::openRead(path);
   Pool p;
   Array<float> obs = readMatrix(h, "observations", -1);
@@ -119,7 +119,7 @@ Pool importD4rl(const std::string& path, const ImportOptions& options) {
   Array<float> act = readMatrix(h, "actions", n);
   p.obs_dim = static_cast<int>(obs.cols());
   p.act_dim = static_cast<int>(act.cols());
-  p.env = resolveEnv(options.env, p.obs_dim, p.act_dim, path);
+  p.env = resolveEnv(config.env, p.obs_dim, p.act_dim, path);
   p.observations = std::move(obs.values);
   p.actions = std::move(act.values);
   p.rewards = readRewards(h, "rewards", n);
@@ -129,7 +129,7 @@ Pool importD4rl(const std::string& path, const ImportOptions& options) {
                                     : std::vector<std::uint8_t>(n, 0);
   for (auto* flags : {&p.terminals, &p.timeouts})
     for (auto& f : *flags) f = f != 0;
-  p.episodes = episodesFromFlags(p.rewards, p.terminals, p.timeouts, options.tier);
+  p.episodes = episodesFromFlags(p.rewards, p.terminals, p.timeouts, config.tier);
   if (h.exists("next_observations")) {
     p.next_observations = readMatrix(h, "next_observations", n).values;
     if (p.next_observations.size() != p.observations.size())
@@ -153,11 +153,11 @@ Pool importD4rl(const std::string& path, const ImportOptions& options) {
     *out = std::move(a.values);
   }
   p.generator = nlohmann::json{{"imported", "d4rl"}, {"source", path}}.dump();
-  finish(p, options, path);
+  finish(p, config, path);
   return p;
 }
 
-Pool importMinari(const std::string& path, const ImportOptions& options) {
+Pool importMinari(const std::string& path, const ImportConfig& config) {
   H5File h = H5File::openRead(path);
   std::vector<std::pair<long long, std::string>> groups;
   for (const auto& name : h.children("/")) {
@@ -195,7 +195,7 @@ Pool importMinari(const std::string& path, const ImportOptions& options) {
     // Our episode index delimits episodes; a flag at the end keeps D4RL-style readers right.
     if (!term.back() && !trunc.back()) trunc.back() = 1;
     const std::size_t od = p.obs_dim;
-    Episode e{static_cast<std::int64_t>(p.size()), t, options.tier, 0};
+    Episode e{static_cast<std::int64_t>(p.size()), t, config.tier, 0};
     for (long long i = 0; i < t; ++i) {
       if (term[i] && i + 1 < t)
         throw Error(msg(path, ": key '", g, "/terminations' is set at step ", i,
@@ -211,18 +211,18 @@ Pool importMinari(const std::string& path, const ImportOptions& options) {
     p.rewards.insert(p.rewards.end(), rewards.begin(), rewards.end());
     p.episodes.push_back(e);
   }
-  std::string hint = options.env;
+  std::string hint = config.env;
   if (hint.empty()) hint = envFromText(rootText(h, "dataset_id"));
   if (hint.empty()) hint = envFromText(rootText(h, "env_spec"));
   p.env = resolveEnv(hint, p.obs_dim, p.act_dim, path);
   p.generator = nlohmann::json{{"imported", "minari"}, {"source", path}}.dump();
-  finish(p, options, path);
+  finish(p, config, path);
   return p;
 }
 
-Pool importPool(const std::string& format, const std::string& path, const ImportOptions& options) {
-  if (format == "d4rl") return importD4rl(path, options);
-  if (format == "minari") return importMinari(path, options);
+Pool importPool(const std::string& format, const std::string& path, const ImportConfig& config) {
+  if (format == "d4rl") return importD4rl(path, config);
+  if (format == "minari") return importMinari(path, config);
   throw Error(msg("--format '", format, "' is not one of d4rl, minari"));
 }
 

@@ -21,7 +21,7 @@ struct Range {
 };
 
 struct MpcBehaviourConfig {
-  PlannerSettings planner;
+  PlannerConfig planner;
   TaskWeights weights;
   double target_height = 0;
   Range speed{1, 1};

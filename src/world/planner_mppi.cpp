@@ -17,9 +17,9 @@ void copyState(const mjModel* m, const mjData* src, mjData* dst) {
 }
 }  // namespace
 
-MppiPlanner::MppiPlanner(const mjModel* env_model, double env_dt, const PlannerSettings& s,
+MppiPlanner::MppiPlanner(const mjModel* env_model, double env_dt, const PlannerConfig& s,
                          const LinearPolicy* prior)
-    : settings_(s),
+    : config_(s),
       model_(mj_copyModel(nullptr, env_model)),
       nu_(env_model->nu),
       env_dt_(env_dt),
@@ -53,14 +53,14 @@ MppiPlanner::MppiPlanner(const mjModel* env_model, double env_dt, const PlannerS
 }
 
 void MppiPlanner::reset(std::uint64_t seed) {
-  nominal_.assign(static_cast<std::size_t>(settings_.knots) * nu_, 0.0);
+  nominal_.assign(static_cast<std::size_t>(config_.knots) * nu_, 0.0);
   last_ctrl_.assign(nu_, 0.0);
   rng_.seed(seed);
 }
 
 double MppiPlanner::control(const double* knots, double s, int j) const {
-  double k = std::clamp(s / knot_spacing_, 0.0, static_cast<double>(settings_.knots - 1));
-  int k0 = std::min(static_cast<int>(k), settings_.knots - 2);
+  double k = std::clamp(s / knot_spacing_, 0.0, static_cast<double>(config_.knots - 1));
+  int k0 = std::min(static_cast<int>(k), config_.knots - 2);
   double f = k - k0;
   return (1 - f) * knots[k0 * nu_ + j] + f * knots[(k0 + 1) * nu_ + j];
 }
@@ -80,12 +80,12 @@ void MppiPlanner::rollout(int sample, int worker, const mjData* start, const Pla
   mjData* d = data_[worker].get();
   copyState(m, start, d);
   const double* knots = candidates_.data() + static_cast<std::size_t>(sample) * nominal_.size();
-  const int substeps = settings_.substeps > 0
-                           ? settings_.substeps
+  const int substeps = config_.substeps > 0
+                           ? config_.substeps
                            : static_cast<int>(std::lround(env_dt_ / m->opt.timestep));
   std::vector<double> u(nu_), prev(last_ctrl_), base(nu_), obs(prior_ ? prior_->obsDim() : 0);
   double cost = 0;
-  for (int t = 0; t < settings_.horizon; ++t) {
+  for (int t = 0; t < config_.horizon; ++t) {
     priorAction(d, task, obs.data(), base.data());
     for (int j = 0; j < nu_; ++j)
       u[j] = d->ctrl[j] = std::clamp(base[j] + control(knots, t, j), lo_[j], hi_[j]);
@@ -93,7 +93,7 @@ void MppiPlanner::rollout(int sample, int worker, const mjData* start, const Pla
     for (int k = 0; k < substeps; ++k) mj_step(m, d);
     cost += task.stepCost(m, d, x_before, env_dt_, u.data(), prev.data());
     if (!task.healthy(m, d)) {
-      cost += task.weights().fall_penalty * (settings_.horizon - t);
+      cost += task.weights().fall_penalty * (config_.horizon - t);
       break;
     }
     if (task.overTilted(d)) cost += task.weights().fall_penalty;
@@ -103,23 +103,23 @@ void MppiPlanner::rollout(int sample, int worker, const mjData* start, const Pla
 }
 
 Eigen::VectorXd MppiPlanner::act(const mjData* d, const PlannerTask& task) {
-  const int nk = settings_.knots;
+  const int nk = config_.knots;
   const std::size_t plan = nominal_.size();
   // Candidate 0 is the nominal itself, so a good warm-started plan is never lost.
   std::normal_distribution<double> normal(0.0, 1.0);
-  for (int i = 0; i < settings_.samples; ++i) {
+  for (int i = 0; i < config_.samples; ++i) {
     double* c = candidates_.data() + i * plan;
     for (int k = 0; k < nk; ++k)
       for (int j = 0; j < nu_; ++j) {
         double half = 0.5 * (hi_[j] - lo_[j]);
-        double eps = i == 0 ? 0.0 : settings_.noise * half * normal(rng_);
+        double eps = i == 0 ? 0.0 : config_.noise * half * normal(rng_);
         c[k * nu_ + j] = std::clamp(nominal_[k * nu_ + j] + eps, residual_lo_[j], residual_hi_[j]);
         // Around a prior, candidate 1 is the prior alone: a drifted residual can always be
         // dropped. (Its noise is still drawn, so the other candidates do not change.)
         if (prior_ && i == 1) c[k * nu_ + j] = 0.0;
       }
   }
-  workers_.run(settings_.samples, [&](int i, int w) { rollout(i, w, d, task); });
+  workers_.run(config_.samples, [&](int i, int w) { rollout(i, w, d, task); });
 
   // lambda scales with the cost gap between the best and the best quarter, so the many
   // rollouts that fall (and pay the fall penalty) do not flatten the weights.
@@ -129,13 +129,13 @@ Eigen::VectorXd MppiPlanner::act(const mjData* d, const PlannerTask& task) {
   const double quartile = sorted[elite];
   const double best = *std::min_element(costs_.begin(), costs_.end());
   best_cost_ = best;
-  const double lambda = settings_.temperature * (quartile - best) + 1e-12;
+  const double lambda = config_.temperature * (quartile - best) + 1e-12;
   std::vector<double> mean(plan, 0.0);
   double total = 0;
-  for (int i = 0; i < settings_.samples; ++i) {
+  for (int i = 0; i < config_.samples; ++i) {
     // With temperature 0 only the best candidate(s) keep weight: predictive sampling.
-    double w = settings_.temperature > 0 ? std::exp(-(costs_[i] - best) / lambda)
-                                         : (costs_[i] == best ? 1.0 : 0.0);
+    double w = config_.temperature > 0 ? std::exp(-(costs_[i] - best) / lambda)
+                                       : (costs_[i] == best ? 1.0 : 0.0);
     total += w;
     const double* c = candidates_.data() + i * plan;
     for (std::size_t q = 0; q < plan; ++q) mean[q] += w * c[q];
@@ -150,8 +150,8 @@ Eigen::VectorXd MppiPlanner::act(const mjData* d, const PlannerTask& task) {
   // Warm start: the nominal for the next step is this plan shifted by one env step.
   for (int k = 0; k < nk; ++k)
     for (int j = 0; j < nu_; ++j)
-      nominal_[k * nu_ + j] = (prior_ ? settings_.residual_decay : 1.0) *
-                              control(mean.data(), k * knot_spacing_ + 1, j);
+      nominal_[k * nu_ + j] =
+          (prior_ ? config_.residual_decay : 1.0) * control(mean.data(), k * knot_spacing_ + 1, j);
   for (int j = 0; j < nu_; ++j) last_ctrl_[j] = a[j];
   return a;
 }

@@ -22,7 +22,7 @@
 
 namespace prec::world {
 
-struct PlannerSettings {
+struct PlannerConfig {
   int horizon = 60;          // env steps looked ahead
   int knots = 5;             // control knots spread over the horizon
   int samples = 32;          // rollouts per planning step, the nominal included
@@ -38,12 +38,12 @@ struct PlannerSettings {
 
 class MppiPlanner {
  public:
-  // env_model is copied (and coarsened as the settings say); env_dt is the env step.
+  // env_model is copied (and coarsened as the config says); env_dt is the env step.
   // prior (may be null) must outlive the planner.
-  MppiPlanner(const mjModel* env_model, double env_dt, const PlannerSettings& settings,
+  MppiPlanner(const mjModel* env_model, double env_dt, const PlannerConfig& config,
               const LinearPolicy* prior = nullptr);
 
-  const PlannerSettings& settings() const { return settings_; }
+  const PlannerConfig& config() const { return config_; }
   // Clears the plan (zero controls) and reseeds the sampling noise.
   void reset(std::uint64_t seed);
   // One MPPI step from the state in d (the env's data); returns the control to apply now.
@@ -59,7 +59,7 @@ class MppiPlanner {
   // The prior's action at state d into base (zeros without a prior).
   void priorAction(const mjData* d, const PlannerTask& task, double* obs, double* base) const;
 
-  PlannerSettings settings_;
+  PlannerConfig config_;
   ModelPtr model_;
   std::vector<DataPtr> data_;  // one per worker
   int nu_;

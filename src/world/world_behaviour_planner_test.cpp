@@ -46,8 +46,8 @@ TEST(RandomBehaviour, StaysInCtrlRangeAndRepeatsForASeed) {
   for (int t = 0; t < 200; ++t) EXPECT_EQ(b.act(*env), first[t]);
 }
 
-PlannerSettings tinyPlanner(int threads) {
-  PlannerSettings s;
+PlannerConfig tinyPlanner(int threads) {
+  PlannerConfig s;
   s.horizon = 20;
   s.knots = 3;
   s.samples = 12;
@@ -139,7 +139,7 @@ TEST(PlannerTask, MaxTiltFlagsAFlippedCheetah) {
 
 TEST(MppiPlanner, RejectsBadSettings) {
   auto env = makeEnv("hopper");
-  PlannerSettings s = tinyPlanner(1);
+  PlannerConfig s = tinyPlanner(1);
   s.knots = 1;
   EXPECT_THROW(MppiPlanner(env->model(), env->dt(), s), Error);
 }

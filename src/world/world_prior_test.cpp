@@ -151,7 +151,7 @@ TEST(PlannerWithPrior, NominalOnlyAppliesThePriorAction) {
   auto env = makeEnv("hopper");
   env->reset(1);
   LinearPolicy p = samplePolicy();
-  PlannerSettings s;
+  PlannerConfig s;
   s.horizon = 10;
   s.knots = 3;
   s.samples = 1;
@@ -174,7 +174,7 @@ TEST(PlannerWithPrior, ResidualDecayShrinksTheWarmStart) {
   PlannerTask task("hopper", TaskWeights{}, TaskStyle{2.0, 1.1, 0.0, 1.0, 1.0});
   std::vector<std::vector<double>> nominals;
   for (double decay : {1.0, 0.5, 0.0}) {
-    PlannerSettings s;
+    PlannerConfig s;
     s.horizon = 10;
     s.knots = 3;
     s.samples = 8;
@@ -201,7 +201,7 @@ TEST(PlannerWithPrior, ResidualDecayShrinksTheWarmStart) {
 TEST(PlannerWithPrior, RejectsAPriorOfAnotherShape) {
   auto env = makeEnv("hopper");
   LinearPolicy p = zeroPolicy("ant", 27, 8);
-  EXPECT_THROW(MppiPlanner(env->model(), env->dt(), PlannerSettings{}, &p), Error);
+  EXPECT_THROW(MppiPlanner(env->model(), env->dt(), PlannerConfig{}, &p), Error);
 }
 
 }  // namespace
