@@ -1,4 +1,6 @@
-# sim_node parameters (private, ~name), with their defaults. Loaded by launch/sim.launch.
+# Private parameters of prec_sim/sim_node and the prec_sim/SimNodelet, read by
+# world::simConfigFrom. Every key is required: load this file inside the <node> tag (as
+# launch/sim.launch does), then override keys with <param>.
 # Topics (node namespace): observation (prec_msgs/Observation), joint_states
 # (sensor_msgs/JointState), geom_markers (visualization_msgs/MarkerArray, latched), /tf,
 # /clock (only with /use_sim_time), /diagnostics; subscribes action (prec_msgs/Action);
@@ -17,10 +19,10 @@ frame_prefix: ""         # prepended to body frame names (several robots in one 
 world_frame: world       # parent frame of every body
 observation_queue_size: 1000   # publisher queues: a slow subscriber drops the oldest beyond this
 action_queue_size: 10          # subscriber queue of `action`
-joint_state_queue_size: 1000
-tf_queue_size: 100
-clock_queue_size: 1000
+joint_state_queue_size: 1000   # publisher queue of joint_states
+tf_queue_size: 100             # publisher queue of /tf
+clock_queue_size: 1000         # publisher queue of /clock
 diagnostics_period: 1.0        # s between /diagnostics updates
-rtf_warn_ratio: 0.9            # WARN when the achieved real-time factor is below this x target
+rtf_warn_ratio: 0.9            # in [0, 1]: WARN when the achieved real-time factor is below this x target
 lockstep: false                # true: one step per received action (a policy server in the loop)
 lockstep_timeout: 0.5          # s without an action before a lockstep step uses the held action

@@ -8,6 +8,7 @@
 #include <prec_msgs/LabelAck.h>
 #include <prec_msgs/PreferenceLabel.h>
 #include <prec_msgs/SubmitLabels.h>
+#include <prec_ros/param_config.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
@@ -15,6 +16,7 @@
 #include <memory>
 
 #include "data/collector.h"
+#include "data/collector_config.h"
 #include "data/label_export.h"
 #include "util/error.h"
 
@@ -60,44 +62,21 @@ prec_msgs::LabelAck toMsg(const Ack& a) {
   return m;
 }
 
-struct Params {
-  std::string db_path;
-  std::string segment_pool;
-  std::string env;
-  int batch_max_labels;
-  double batch_max_latency_s;
-  int queue_size;
-  double stats_period_s;
-};
-
-Params readParams(ros::NodeHandle& pnh) {
-  Params p;
-  pnh.param<std::string>("db_path", p.db_path, "prec_labels.db");
-  pnh.param<std::string>("segment_pool", p.segment_pool, "");
-  pnh.param<std::string>("env", p.env, "");
-  pnh.param("batch_max_labels", p.batch_max_labels, 1000);
-  int latency_ms = 20;
-  pnh.param("batch_max_latency_ms", latency_ms, latency_ms);
-  p.batch_max_latency_s = latency_ms / 1000.0;
-  pnh.param("queue_size", p.queue_size, 100000);
-  pnh.param("stats_period", p.stats_period_s, 0.5);
-  if (p.segment_pool.empty()) throw prec::Error("~segment_pool: is empty (need a pool file)");
-  if (p.batch_max_labels < 1) {
-    throw prec::Error(prec::msg("~batch_max_labels: ", p.batch_max_labels, " is not >= 1"));
+// Every key comes from config/collector.yaml (loaded into ~ by the launch files) and its
+// overrides; the pool is the one key without a usable default.
+prec::data::CollectorConfig readConfig(const ros::NodeHandle& pnh) {
+  const prec::Config params = prec::ros_params::privateConfig(pnh);
+  prec::data::CollectorConfig c = prec::data::collectorConfigFrom(params.root());
+  if (c.segment_pool.empty()) {
+    throw prec::Error(prec::msg("config ", params.root().origin("segment_pool"),
+                                ": segment_pool: is empty (need a pool file)"));
   }
-  if (latency_ms < 1) {
-    throw prec::Error(prec::msg("~batch_max_latency_ms: ", latency_ms, " is not >= 1"));
-  }
-  if (p.queue_size < 1) throw prec::Error(prec::msg("~queue_size: ", p.queue_size, " is not >= 1"));
-  if (!(p.stats_period_s > 0)) {
-    throw prec::Error(prec::msg("~stats_period: ", p.stats_period_s, " is not > 0"));
-  }
-  return p;
+  return c;
 }
 
 class CollectorNode {
  public:
-  CollectorNode(ros::NodeHandle& nh, const Params& p) : params_(p) {
+  CollectorNode(ros::NodeHandle& nh, const prec::data::CollectorConfig& p) : config_(p) {
     auto registry = prec::data::SegmentRegistry::fromPoolFile(p.segment_pool);
     if (!p.env.empty() && p.env != registry.env()) {
       throw prec::Error(prec::msg("~env: '", p.env, "' is not the env of ~segment_pool ",
@@ -110,9 +89,9 @@ class CollectorNode {
                            ros::TransportHints().tcpNoDelay());
     submit_ = nh.advertiseService("submit_labels", &CollectorNode::onSubmit, this);
     export_ = nh.advertiseService("export_labels", &CollectorNode::onExport, this);
-    batch_timer_ = nh.createWallTimer(ros::WallDuration(p.batch_max_latency_s),
+    batch_timer_ = nh.createWallTimer(ros::WallDuration(p.batch_max_latency_ms / 1000.0),
                                       [this](const ros::WallTimerEvent&) { flush(); });
-    stats_timer_ = nh.createWallTimer(ros::WallDuration(p.stats_period_s),
+    stats_timer_ = nh.createWallTimer(ros::WallDuration(p.stats_period),
                                       [this](const ros::WallTimerEvent&) { publishStats(false); });
     updater_.setHardwareID("prec_collector:" + p.db_path);
     updater_.add("label store", this, &CollectorNode::diagnose);
@@ -173,7 +152,7 @@ class CollectorNode {
 
   void onLabel(const prec_msgs::PreferenceLabel::ConstPtr& m) {
     pending_.push_back(toCore(*m));
-    if (static_cast<int>(pending_.size()) >= params_.batch_max_labels) flush();
+    if (static_cast<int>(pending_.size()) >= config_.batch_max_labels) flush();
   }
 
   bool onSubmit(prec_msgs::SubmitLabels::Request& req, prec_msgs::SubmitLabels::Response& res) {
@@ -215,8 +194,8 @@ class CollectorNode {
     } else {
       stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "storing");
     }
-    stat.add("db_path", params_.db_path);
-    stat.add("segment_pool", params_.segment_pool);
+    stat.add("db_path", config_.db_path);
+    stat.add("segment_pool", config_.segment_pool);
     stat.add("stored_total", n.stored_total);
     stat.add("duplicates_total", n.duplicates_total);
     stat.add("rejected_total", n.rejected_total);
@@ -228,7 +207,7 @@ class CollectorNode {
     for (const auto& [reason, count] : n.rejects_by_reason) stat.add("rejects: " + reason, count);
   }
 
-  Params params_;
+  prec::data::CollectorConfig config_;
   std::unique_ptr<prec::data::Collector> collector_;
   std::vector<CollectedLabel> pending_;
   ros::Publisher acks_, stats_pub_;
@@ -249,7 +228,7 @@ int main(int argc, char** argv) {
   ros::NodeHandle pnh("~");
   std::unique_ptr<CollectorNode> node;
   try {
-    node = std::make_unique<CollectorNode>(nh, readParams(pnh));
+    node = std::make_unique<CollectorNode>(nh, readConfig(pnh));
   } catch (const std::exception& e) {
     ROS_FATAL("collector: %s", e.what());
     return 1;

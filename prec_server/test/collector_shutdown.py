@@ -10,6 +10,7 @@ import tempfile
 import time
 import unittest
 
+import rosparam
 import rospy
 import rostest
 from collector_test_util import wait
@@ -17,6 +18,8 @@ from prec_msgs.msg import CollectorStats, LabelAck, PreferenceLabel
 
 POOL = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "test", "fixtures",
                     "tiny_pool_hopper.h5")
+CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "config",
+                      "collector.yaml")
 
 
 class CollectorShutdown(unittest.TestCase):
@@ -28,6 +31,9 @@ class CollectorShutdown(unittest.TestCase):
         pub = rospy.Publisher("labels", PreferenceLabel, queue_size=100)
         with tempfile.TemporaryDirectory() as tmp:
             db = os.path.join(tmp, "labels.db")
+            # The node's private parameters: config/collector.yaml, then the overrides below.
+            for params, _ in rosparam.load_file(CONFIG):
+                rosparam.upload_params(rospy.resolve_name("collector"), params)
             node = subprocess.Popen(["rosrun", "prec_server", "collector_node",
                                      "__name:=collector", "_segment_pool:=" + POOL,
                                      "_db_path:=" + db, "_batch_max_latency_ms:=600000",

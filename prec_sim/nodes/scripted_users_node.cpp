@@ -10,53 +10,49 @@
 #include <prec_msgs/PreferenceLabel.h>
 #include <prec_msgs/SubmitLabels.h>
 #include <prec_msgs/UserWeights.h>
+#include <prec_ros/param_config.h>
 #include <ros/ros.h>
 
 #include "data/label_io.h"
 #include "data/pool.h"
 #include "users/label_stream.h"
 #include "users/scripted_users.h"
+#include "users/scripted_users_config.h"
+#include "util/config.h"
 #include "util/error.h"
 
 namespace {
 
 using prec::users::AckKind;
+using prec::users::ScriptedUsersConfig;
 
-struct Params {
-  std::string pool, labels_file, dist, config_dir, label_prefix, transport;
-  int users = 30, labels_per_user = 50, noise = 0, seed = 0;
-  double eta = 0.5, tick = 0.01;
-  bool wait_for_collector = true;
-  prec::users::StreamOptions stream;
-};
+// Every key comes from config/scripted_users.yaml (loaded into ~ by the launch files) and its
+// overrides. config_dir has no usable default: the launch files pass the project's config/.
+ScriptedUsersConfig readConfig(const ros::NodeHandle& pnh) {
+  const prec::Config params = prec::ros_params::privateConfig(pnh);
+  ScriptedUsersConfig c = prec::users::scriptedUsersConfigFrom(params.root());
+  const auto refuse = [&](const std::string& key, const std::string& why) {
+    throw prec::Error(prec::msg("config ", params.root().origin(key), ": ", key, ": ", why));
+  };
+  if (c.config_dir.empty())
+    refuse("config_dir",
+           "is empty: set it to the folder of descriptors.yaml, users.yaml and paper.yaml (the "
+           "launch files pass the project's config/)");
+  if (c.pool.empty() && c.labels_file.empty())
+    refuse("pool", "is empty and so is labels_file: set one");
+  return c;
+}
 
-Params readParams(ros::NodeHandle& pnh) {
-  Params p;
-  pnh.param<std::string>("pool", p.pool, "");
-  pnh.param<std::string>("labels_file", p.labels_file, "");
-  pnh.param<std::string>("dist", p.dist, "three_groups");
-  pnh.param<std::string>("config_dir", p.config_dir, "");
-  if (p.config_dir.empty())
-    throw prec::Error(
-        "~config_dir is empty: set it to the folder of descriptors.yaml, users.yaml "
-        "and paper.yaml (the launch files pass the project's config/)");
-  pnh.param<std::string>("label_prefix", p.label_prefix, "");
-  pnh.param<std::string>("transport", p.transport, "topic");
-  pnh.param("users", p.users, 30);
-  pnh.param("labels_per_user", p.labels_per_user, 50);
-  pnh.param("noise", p.noise, 0);
-  pnh.param("seed", p.seed, 0);
-  pnh.param("eta", p.eta, 0.5);
-  pnh.param("tick", p.tick, 0.01);
-  pnh.param("wait_for_collector", p.wait_for_collector, true);
-  pnh.param("rate", p.stream.rate, 0.0);
-  pnh.param("window", p.stream.window, 200);
-  pnh.param("resend_after", p.stream.resend_after, 1.0);
-  return p;
+prec::users::StreamConfig streamConfigOf(const ScriptedUsersConfig& c) {
+  prec::users::StreamConfig s;
+  s.rate = c.rate;
+  s.window = c.window;
+  s.resend_after = c.resend_after;
+  return s;
 }
 
 // The labels and (when known) the ground truth they come from.
-prec::users::SampledLabels makeLabels(const Params& p) {
+prec::users::SampledLabels makeLabels(const ScriptedUsersConfig& p) {
   if (!p.labels_file.empty()) {
     prec::users::SampledLabels out;
     out.labels = prec::data::loadLabels(p.labels_file);
@@ -65,13 +61,12 @@ prec::users::SampledLabels makeLabels(const Params& p) {
       out.truth = prec::data::loadGroundTruth(p.labels_file);
     return out;
   }
-  if (p.pool.empty()) throw prec::Error("~pool and ~labels_file are both empty: set one");
   const prec::data::Pool pool = prec::data::loadPool(p.pool);
   prec::users::SampleConfig spec;
   spec.dist = p.dist;
   spec.users = p.users;
   spec.labels_per_user = p.labels_per_user;
-  spec.seed = static_cast<std::uint64_t>(p.seed);
+  spec.seed = p.seed;
   spec.eta = p.eta;
   spec.pool_path = p.pool;
   const std::string& d = p.config_dir;
@@ -91,26 +86,25 @@ AckKind ackKind(const prec_msgs::LabelAck& a) {
 
 class ScriptedUsersNode {
  public:
-  ScriptedUsersNode(ros::NodeHandle& nh, const Params& p, prec::users::SampledLabels labels)
-      : params_(p), labels_(std::move(labels)) {
+  ScriptedUsersNode(ros::NodeHandle& nh, const ScriptedUsersConfig& p,
+                    prec::users::SampledLabels labels)
+      : config_(p), labels_(std::move(labels)) {
     const auto& meta = labels_.labels.meta;
     const std::string prefix = p.label_prefix.empty()
                                    ? prec::msg("scripted-", meta.env, "-", meta.dist, "-n",
                                                meta.noise_level, "-s", meta.seed)
                                    : p.label_prefix;
     stream_ = std::make_unique<prec::users::LabelStream>(
-        prec::users::streamItems(labels_.labels, prefix), p.stream);
+        prec::users::streamItems(labels_.labels, prefix), streamConfigOf(p));
     weights_pub_ = nh.advertise<prec_msgs::UserWeights>("user_weights", 1, true);
     publishWeights();
     if (p.transport == "service") {
       use_service_ = true;
       submit_ = nh.serviceClient<prec_msgs::SubmitLabels>("submit_labels");
-    } else if (p.transport == "topic") {
-      labels_pub_ = nh.advertise<prec_msgs::PreferenceLabel>("labels", p.stream.window + 100);
+    } else {  // "topic": the loader accepts no other
+      labels_pub_ = nh.advertise<prec_msgs::PreferenceLabel>("labels", p.window + 100);
       acks_sub_ = nh.subscribe("label_acks", 10000, &ScriptedUsersNode::onAck, this,
                                ros::TransportHints().tcpNoDelay());
-    } else {
-      throw prec::Error(prec::msg("~transport '", p.transport, "' is not one of topic, service"));
     }
     updater_.setHardwareID("scripted_users:" + prefix);
     updater_.add("label stream", this, &ScriptedUsersNode::diagnose);
@@ -136,7 +130,7 @@ class ScriptedUsersNode {
   }
 
   bool collectorReady() {
-    if (!params_.wait_for_collector) return true;
+    if (!config_.wait_for_collector) return true;
     if (use_service_) return submit_.exists();
     return labels_pub_.getNumSubscribers() > 0 && acks_sub_.getNumPublishers() > 0;
   }
@@ -205,7 +199,7 @@ class ScriptedUsersNode {
     stat.add("in_flight", c.inFlight());
   }
 
-  Params params_;
+  ScriptedUsersConfig config_;
   prec::users::SampledLabels labels_;
   std::unique_ptr<prec::users::LabelStream> stream_;
   ros::Publisher labels_pub_, weights_pub_;
@@ -223,7 +217,7 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "scripted_users");
   ros::NodeHandle nh, pnh("~");
   try {
-    const Params p = readParams(pnh);
+    const ScriptedUsersConfig p = readConfig(pnh);
     ScriptedUsersNode node(nh, p, makeLabels(p));
     ros::spin();
   } catch (const std::exception& e) {

@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "sim_node");
   ros::NodeHandle nh, pnh("~");
   try {
-    prec::sim::SimNode node(nh, pnh, prec::sim::readSimNodeParams(pnh));
+    prec::sim::SimNode node(nh, pnh, prec::sim::readSimConfig(pnh));
     ros::AsyncSpinner spinner(2);  // a blocking step service must not stall actions or timers
     spinner.start();
     ros::waitForShutdown();

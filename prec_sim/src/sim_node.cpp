@@ -1,8 +1,10 @@
 #include "sim_node.h"
 
+#include <prec_ros/param_config.h>
 #include <boost/make_shared.hpp>
 
 #include "sim_conversions.h"
+#include "util/config.h"
 #include "util/error.h"
 
 namespace prec::sim {
@@ -13,89 +15,59 @@ std::vector<float> toFloats(const Eigen::VectorXd& v) {
   return std::vector<float>(v.data(), v.data() + v.size());
 }
 
-int positiveInt(const ros::NodeHandle& pnh, const std::string& key, int fallback) {
-  const int v = pnh.param(key, fallback);
-  if (v < 1) throw Error(msg("~", key, ": ", v, " is not >= 1"));
-  return v;
-}
-
-double positiveDouble(const ros::NodeHandle& pnh, const std::string& key, double fallback) {
-  const double v = pnh.param(key, fallback);
-  if (!(v > 0)) throw Error(msg("~", key, ": ", v, " is not > 0"));
-  return v;
-}
-
 }  // namespace
 
-SimNodeParams readSimNodeParams(const ros::NodeHandle& pnh) {
-  SimNodeParams p;
-  p.env = pnh.param<std::string>("env", "hopper");
-  p.options.real_time_factor = pnh.param("real_time_factor", 1.0);
-  p.options.start_paused = pnh.param("start_paused", false);
-  p.options.auto_reset = pnh.param("auto_reset", true);
-  p.options.seed = static_cast<std::uint64_t>(pnh.param("seed", 0));
-  p.tf_rate = pnh.param("tf_rate", 50.0);
-  p.joint_state_rate = pnh.param("joint_state_rate", 50.0);
-  p.clock_rate = pnh.param("clock_rate", 1000.0);
-  p.frame_prefix = pnh.param<std::string>("frame_prefix", "");
-  p.world_frame = pnh.param<std::string>("world_frame", "world");
-  p.observation_queue_size = positiveInt(pnh, "observation_queue_size", 1000);
-  p.action_queue_size = positiveInt(pnh, "action_queue_size", 10);
-  p.joint_state_queue_size = positiveInt(pnh, "joint_state_queue_size", 1000);
-  p.tf_queue_size = positiveInt(pnh, "tf_queue_size", 100);
-  p.clock_queue_size = positiveInt(pnh, "clock_queue_size", 1000);
-  p.diagnostics_period = positiveDouble(pnh, "diagnostics_period", 1.0);
-  p.rtf_warn_ratio = pnh.param("rtf_warn_ratio", 0.9);
-  if (!(p.rtf_warn_ratio >= 0 && p.rtf_warn_ratio <= 1))
-    throw Error(msg("~rtf_warn_ratio: ", p.rtf_warn_ratio, " is not in [0, 1]"));
-  p.lockstep = pnh.param("lockstep", false);
-  p.lockstep_timeout = positiveDouble(pnh, "lockstep_timeout", 0.5);
-  return p;
+world::SimConfig readSimConfig(const ros::NodeHandle& pnh) {
+  return world::simConfigFrom(ros_params::privateConfig(pnh).root());
 }
 
-SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, const SimNodeParams& params)
-    : params_(params), nh_(nh), pnh_(pnh), updater_(nh_, pnh_) {
-  world::SimOptions options = params.options;
-  if (params.lockstep) options.start_paused = true;  // the lockstep thread steps it
-  lockstep_paused_ = params.lockstep && params.options.start_paused;
-  tf_gate_ = world::RateGate("tf_rate", params.tf_rate);
-  joint_gate_ = world::RateGate("joint_state_rate", params.joint_state_rate);
-  clock_gate_ = world::RateGate("clock_rate", params.clock_rate);
+SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, const world::SimConfig& config)
+    : config_(config), nh_(nh), pnh_(pnh), updater_(nh_, pnh_) {
+  world::SimOptions options;
+  options.real_time_factor = config.real_time_factor;
+  options.start_paused = config.start_paused;
+  options.auto_reset = config.auto_reset;
+  options.seed = config.seed;
+  if (config.lockstep) options.start_paused = true;  // the lockstep thread steps it
+  lockstep_paused_ = config.lockstep && config.start_paused;
+  tf_gate_ = world::RateGate("tf_rate", config.tf_rate);
+  joint_gate_ = world::RateGate("joint_state_rate", config.joint_state_rate);
+  clock_gate_ = world::RateGate("clock_rate", config.clock_rate);
   use_sim_time_ = ros::param::param("/use_sim_time", false);
 
   runner_ = std::make_unique<world::SimRunner>(
-      world::makeEnv(params.env), options,
+      world::makeEnv(config.env), options,
       [this](const world::SimFrame& f, world::Env& e) { publishFrame(f, e); });
   const mjModel* m = runner_->env().model();
   joint_state_ = jointStateTemplate(m);
-  tf_msg_.transforms = bodyTransformTemplate(m, params.frame_prefix, params.world_frame);
+  tf_msg_.transforms = bodyTransformTemplate(m, config.frame_prefix, config.world_frame);
 
-  obs_pub_ = nh_.advertise<prec_msgs::Observation>("observation", params.observation_queue_size);
+  obs_pub_ = nh_.advertise<prec_msgs::Observation>("observation", config.observation_queue_size);
   joint_pub_ =
-      nh_.advertise<sensor_msgs::JointState>("joint_states", params.joint_state_queue_size);
+      nh_.advertise<sensor_msgs::JointState>("joint_states", config.joint_state_queue_size);
   marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("geom_markers", 1, true);
-  tf_pub_ = nh_.advertise<tf2_msgs::TFMessage>("/tf", params.tf_queue_size);
+  tf_pub_ = nh_.advertise<tf2_msgs::TFMessage>("/tf", config.tf_queue_size);
   if (use_sim_time_)
-    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", params.clock_queue_size);
-  marker_pub_.publish(geomMarkers(m, params.frame_prefix, params.world_frame));
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", config.clock_queue_size);
+  marker_pub_.publish(geomMarkers(m, config.frame_prefix, config.world_frame));
 
-  action_sub_ = nh_.subscribe("action", params.action_queue_size, &SimNode::onAction, this,
+  action_sub_ = nh_.subscribe("action", config.action_queue_size, &SimNode::onAction, this,
                               ros::TransportHints().tcpNoDelay());
   reset_srv_ = nh_.advertiseService("reset", &SimNode::onReset, this);
   step_srv_ = nh_.advertiseService("step", &SimNode::onStep, this);
   pause_srv_ = nh_.advertiseService("pause", &SimNode::onPause, this);
 
-  updater_.setHardwareID("mujoco/" + params.env);
+  updater_.setHardwareID("mujoco/" + config.env);
   updater_.add("simulation", this, &SimNode::diagnose);
   diag_timer_ =
-      nh_.createWallTimer(ros::WallDuration(params.diagnostics_period),
+      nh_.createWallTimer(ros::WallDuration(config.diagnostics_period),
                           [this](const ros::WallTimerEvent&) { updater_.force_update(); });
   runner_->start();
-  if (params.lockstep) lockstep_thread_ = std::thread([this] { lockstepLoop(); });
-  ROS_INFO("sim_node: %s, real_time_factor %.3g%s, %s%s", params.env.c_str(),
+  if (config.lockstep) lockstep_thread_ = std::thread([this] { lockstepLoop(); });
+  ROS_INFO("sim_node: %s, real_time_factor %.3g%s, %s%s", config.env.c_str(),
            options.real_time_factor, options.real_time_factor == 0 ? " (as fast as possible)" : "",
-           params.options.start_paused ? "paused" : "running",
-           params.lockstep ? ", lockstep (one step per action)" : "");
+           config.start_paused ? "paused" : "running",
+           config.lockstep ? ", lockstep (one step per action)" : "");
 }
 
 SimNode::~SimNode() {
@@ -182,7 +154,7 @@ void SimNode::onAction(const prec_msgs::Action::ConstPtr& msg) {
                       reason.c_str());
     return;
   }
-  if (!params_.lockstep) return;
+  if (!config_.lockstep) return;
   {
     std::lock_guard<std::mutex> lock(lockstep_mutex_);
     ++actions_received_;
@@ -195,8 +167,8 @@ void SimNode::onAction(const prec_msgs::Action::ConstPtr& msg) {
 // missing or late policy never freezes the robot; those steps are counted in diagnostics.
 void SimNode::lockstepLoop() {
   std::uint64_t seen = 0;
-  std::uint64_t next_seed = params_.options.seed + 1;
-  const auto timeout = std::chrono::duration<double>(params_.lockstep_timeout);
+  std::uint64_t next_seed = config_.seed + 1;
+  const auto timeout = std::chrono::duration<double>(config_.lockstep_timeout);
   while (!lockstep_stop_) {
     bool got_action = false;
     {
@@ -251,7 +223,7 @@ bool SimNode::onStep(prec_msgs::StepSim::Request& req, prec_msgs::StepSim::Respo
 }
 
 bool SimNode::onPause(prec_msgs::PauseSim::Request& req, prec_msgs::PauseSim::Response& res) {
-  if (params_.lockstep) {
+  if (config_.lockstep) {
     lockstep_paused_ = req.pause != 0;
   } else {
     runner_->setPaused(req.pause);
@@ -266,14 +238,14 @@ void SimNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   const world::SimRate rate = runner_->sampleRate();
   const world::SimFrame f = runner_->lastFrame();
   const double target = runner_->realTimeFactorTarget();
-  const bool paused = params_.lockstep ? lockstep_paused_.load() : runner_->paused();
-  if (!paused && !params_.lockstep && target > 0 &&
-      rate.real_time_factor < params_.rtf_warn_ratio * target) {
+  const bool paused = config_.lockstep ? lockstep_paused_.load() : runner_->paused();
+  if (!paused && !config_.lockstep && target > 0 &&
+      rate.real_time_factor < config_.rtf_warn_ratio * target) {
     stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
                   "real-time factor %.3f below the target %.3f", rate.real_time_factor, target);
   } else {
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK,
-                 paused ? "paused" : (params_.lockstep ? "lockstep" : "running"));
+                 paused ? "paused" : (config_.lockstep ? "lockstep" : "running"));
   }
   stat.add("env", runner_->env().name());
   stat.add("achieved real_time_factor", rate.real_time_factor);
@@ -285,7 +257,7 @@ void SimNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("sim time", f.sim_time);
   stat.add("rejected actions", runner_->rejectedActions());
   stat.add("last rejection", runner_->lastRejection());
-  if (params_.lockstep) stat.add("lockstep timeouts", lockstep_timeouts_.load());
+  if (config_.lockstep) stat.add("lockstep timeouts", lockstep_timeouts_.load());
 }
 
 }  // namespace prec::sim

@@ -23,29 +23,19 @@
 #include <thread>
 #include <utility>
 
+#include "world/sim_config.h"
 #include "world/sim_runner.h"
 
 namespace prec::sim {
 
-struct SimNodeParams {
-  std::string env;
-  world::SimOptions options;
-  double tf_rate = 0, joint_state_rate = 0, clock_rate = 0;
-  std::string frame_prefix, world_frame;
-  int observation_queue_size = 0, action_queue_size = 0, joint_state_queue_size = 0;
-  int tf_queue_size = 0, clock_queue_size = 0;
-  double diagnostics_period = 0;  // s between diagnostics
-  double rtf_warn_ratio = 0;      // warn when the achieved real-time factor is below this x target
-  bool lockstep = false;          // one step per received action (a policy in the loop)
-  double lockstep_timeout = 0;    // s without an action before stepping with the held one
-};
-
-// Throws prec::Error naming the parameter and its value when one is out of range.
-SimNodeParams readSimNodeParams(const ros::NodeHandle& pnh);
+// The node's private parameters (config/sim.yaml, loaded into ~ by the launch files) read by
+// world::simConfigFrom; throws prec::Error naming the key and its value when one is missing or
+// out of range.
+world::SimConfig readSimConfig(const ros::NodeHandle& pnh);
 
 class SimNode {
  public:
-  SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, const SimNodeParams& params);
+  SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, const world::SimConfig& config);
   ~SimNode();
   SimNode(const SimNode&) = delete;
   SimNode& operator=(const SimNode&) = delete;
@@ -65,7 +55,7 @@ class SimNode {
   bool onPause(prec_msgs::PauseSim::Request& req, prec_msgs::PauseSim::Response& res);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
-  SimNodeParams params_;
+  world::SimConfig config_;
   ros::NodeHandle nh_, pnh_;
   diagnostic_updater::Updater updater_;
   std::unique_ptr<world::SimRunner> runner_;

@@ -15,7 +15,7 @@ class SimNodelet : public nodelet::Nodelet {
     try {
       // The multi-threaded handles: a blocking step service must not stall actions or timers.
       node_ = std::make_unique<SimNode>(getMTNodeHandle(), getMTPrivateNodeHandle(),
-                                        readSimNodeParams(getMTPrivateNodeHandle()));
+                                        readSimConfig(getMTPrivateNodeHandle()));
     } catch (const std::exception& e) {
       NODELET_FATAL("sim_node: %s", e.what());
       throw;  // the manager refuses the load, so a launch with required="true" stops

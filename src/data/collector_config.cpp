@@ -14,7 +14,7 @@ CollectorConfig collectorConfigFrom(const ConfigSection& section) {
   section.rejectUnknown();
   if (c.db_path.empty()) section.fail("db_path", "is empty");
   if (c.batch_max_labels < 1) section.fail("batch_max_labels", "is not >= 1");
-  if (c.batch_max_latency_ms < 0) section.fail("batch_max_latency_ms", "is not >= 0");
+  if (c.batch_max_latency_ms < 1) section.fail("batch_max_latency_ms", "is not >= 1");
   if (c.queue_size < 1) section.fail("queue_size", "is not >= 1");
   if (!(c.stats_period > 0)) section.fail("stats_period", "is not > 0");
   return c;

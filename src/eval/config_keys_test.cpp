@@ -186,5 +186,34 @@ TEST(ConfigKeys, ReportsDeadKeysTyposAndSectionsWithoutALoader) {
   fs::remove_all(dir);
 }
 
+// A node's private parameters are its config file plus <param> overrides: a bad override is
+// refused naming the key and the value.
+TEST(ConfigKeys, NodeConfigsRefuseABadValueNamingTheKeyAndTheValue) {
+  struct Case {
+    std::string file, override_yaml, expected;
+  };
+  const std::vector<Case> cases = {
+      {"collector.yaml", "batch_max_latency_ms: 0", "batch_max_latency_ms: 0 is not >= 1"},
+      {"collector.yaml", "queue_size: -3", "queue_size: -3 is not >= 1"},
+      {"sim.yaml", "rtf_warn_ratio: 1.5", "rtf_warn_ratio: 1.5 is not in [0, 1]"},
+      {"sim.yaml", "tf_queue_size: 0", "tf_queue_size: 0 is not >= 1"},
+      {"scripted_users.yaml", "transport: carrier_pigeon",
+       "transport: carrier_pigeon is not one of topic, service"},
+      {"scripted_users.yaml", "noise: 3", "noise: 3 is not one of 0, 1, 2"},
+  };
+  for (const Case& c : cases) {
+    Config config = Config::load((kConfig / c.file).string());
+    config.overlay(Config::parse(c.override_yaml, "override"));
+    std::string error;
+    try {
+      loadersFor(kConfig / c.file).root(config.root());
+    } catch (const Error& e) {
+      error = e.what();
+    }
+    EXPECT_NE(error.find(c.expected), std::string::npos)
+        << c.file << " with " << c.override_yaml << ": '" << error << "'";
+  }
+}
+
 }  // namespace
 }  // namespace prec

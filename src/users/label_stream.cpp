@@ -16,15 +16,15 @@ std::vector<StreamItem> streamItems(const data::LabelSet& labels, const std::str
   return out;
 }
 
-LabelStream::LabelStream(std::vector<StreamItem> items, StreamOptions options)
+LabelStream::LabelStream(std::vector<StreamItem> items, StreamConfig config)
     : items_(std::move(items)),
-      options_(options),
+      config_(config),
       state_(items_.size(), State::kUnsent),
       last_sent_(items_.size(), 0.0) {
-  if (options_.window < 1) throw Error(msg("stream window ", options_.window, " must be >= 1"));
-  if (options_.rate < 0) throw Error(msg("stream rate ", options_.rate, " must be >= 0"));
-  if (!(options_.resend_after > 0))
-    throw Error(msg("stream resend_after ", options_.resend_after, " must be > 0"));
+  if (config_.window < 1) throw Error(msg("stream window ", config_.window, " must be >= 1"));
+  if (config_.rate < 0) throw Error(msg("stream rate ", config_.rate, " must be >= 0"));
+  if (!(config_.resend_after > 0))
+    throw Error(msg("stream resend_after ", config_.resend_after, " must be > 0"));
   for (std::size_t i = 0; i < items_.size(); ++i)
     if (!row_of_.emplace(items_[i].label_id, i).second)
       throw Error(msg("stream: label_id '", items_[i].label_id, "' appears twice"));
@@ -33,25 +33,25 @@ LabelStream::LabelStream(std::vector<StreamItem> items, StreamOptions options)
 
 std::vector<std::size_t> LabelStream::due(double now) {
   // The bucket holds at most one second of sends, so a stall does not cause a burst.
-  if (options_.rate > 0) {
-    if (last_now_ >= 0) tokens_ += options_.rate * std::max(0.0, now - last_now_);
-    tokens_ = std::min(tokens_, std::max(1.0, options_.rate));
+  if (config_.rate > 0) {
+    if (last_now_ >= 0) tokens_ += config_.rate * std::max(0.0, now - last_now_);
+    tokens_ = std::min(tokens_, std::max(1.0, config_.rate));
     if (last_now_ < 0) tokens_ = 1;
   }
   last_now_ = now;
-  auto allowed = [&] { return options_.rate <= 0 || tokens_ >= 1; };
+  auto allowed = [&] { return config_.rate <= 0 || tokens_ >= 1; };
   auto take = [&](std::size_t row, std::vector<std::size_t>& out) {
     last_sent_[row] = now;
     out.push_back(row);
-    if (options_.rate > 0) tokens_ -= 1;
+    if (config_.rate > 0) tokens_ -= 1;
   };
   std::vector<std::size_t> out;
   for (std::size_t row = 0; row < next_ && allowed(); ++row) {
-    if (state_[row] != State::kInFlight || now - last_sent_[row] < options_.resend_after) continue;
+    if (state_[row] != State::kInFlight || now - last_sent_[row] < config_.resend_after) continue;
     take(row, out);
     ++counts_.resent;
   }
-  while (next_ < items_.size() && counts_.inFlight() < static_cast<std::size_t>(options_.window) &&
+  while (next_ < items_.size() && counts_.inFlight() < static_cast<std::size_t>(config_.window) &&
          allowed()) {
     state_[next_] = State::kInFlight;
     take(next_++, out);
@@ -65,7 +65,7 @@ bool LabelStream::ack(const std::string& label_id, AckKind kind) {
   if (it == row_of_.end() || state_[it->second] != State::kInFlight) return false;
   const std::size_t row = it->second;
   if (kind == AckKind::kRetry) {
-    last_sent_[row] = -options_.resend_after;  // due at the next call
+    last_sent_[row] = -config_.resend_after;  // due at the next call
     return true;
   }
   state_[row] = State::kSettled;

@@ -20,7 +20,7 @@ struct StreamItem {
   float value = 0;
 };
 
-struct StreamOptions {
+struct StreamConfig {
   double rate = 0;            // labels per second, 0 = as fast as acks allow
   int window = 200;           // most labels in flight at once
   double resend_after = 1.0;  // s without an ack before a label is sent again
@@ -39,7 +39,7 @@ std::vector<StreamItem> streamItems(const data::LabelSet& labels, const std::str
 
 class LabelStream {
  public:
-  LabelStream(std::vector<StreamItem> items, StreamOptions options);
+  LabelStream(std::vector<StreamItem> items, StreamConfig config);
 
   // Rows of items to send at time `now` (seconds, monotonic): resends first, then new ones.
   std::vector<std::size_t> due(double now);
@@ -55,7 +55,7 @@ class LabelStream {
  private:
   enum class State : std::uint8_t { kUnsent, kInFlight, kSettled };
   std::vector<StreamItem> items_;
-  StreamOptions options_;
+  StreamConfig config_;
   std::vector<State> state_;
   std::vector<double> last_sent_;
   std::unordered_map<std::string, std::size_t> row_of_;

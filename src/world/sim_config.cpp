@@ -32,6 +32,8 @@ SimConfig simConfigFrom(const ConfigSection& section) {
   if (!(c.real_time_factor >= 0)) section.fail("real_time_factor", "is not >= 0");
   for (const char* key : {"tf_rate", "joint_state_rate", "clock_rate"})
     if (!(section.get<double>(key) >= 0)) section.fail(key, "is not >= 0");
+  if (!(c.rtf_warn_ratio >= 0 && c.rtf_warn_ratio <= 1))
+    section.fail("rtf_warn_ratio", "is not in [0, 1]");
   if (c.world_frame.empty()) section.fail("world_frame", "is empty");
   return c;
 }
