@@ -47,9 +47,14 @@ iql:
   checkpoint_every: 5000  # ours: steps between training checkpoints (0 = none)
   actor_lr_schedule: cosine  # cosine (to 0 over steps, as the IQL reference) | constant
   normalize_states: true  # ours: z-score states with the pool mean/std (docs/iql.md)
-  reward_scaling: return_range  # 1000 / (max - min episode return), the IQL reference's locomotion rule | standardize | none
+  reward_scaling: nonnegative_return_range  # r - min(r), then 1000 / (max - min episode return) (docs/iql.md) | return_range | standardize | none
   log_std_min: -5.0       # clamp of the actor's log std (docs/iql.md)
   log_std_max: 2.0
+snapshot_selection:       # ours: which IQL snapshot a cluster serves (docs/iql.md, "Snapshot selection")
+  every: 5000             # steps between candidates (the last step is one too); 0 = the last step's policy, as the seed
+  episodes: 20            # sim episodes per candidate; the fewest falls wins, the later step among equals
+  seed: 1000              # episode e resets with deriveSeed(seed, e): apart from gate.rollout_seed's episodes
+  max_steps: 1000         # step budget per episode (0 = the env's time limit)
 data:                     # scripted users of the clustering experiment (pools: config/pools.yaml)
   users: 30
   labels_per_user: 50     # clustering; welfare uses 50 (hopper, walker2d) or 100 (halfcheetah, ant)

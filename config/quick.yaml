@@ -4,3 +4,4 @@ base: paper.yaml
 spr: {epochs: 5}
 em: {init_epochs: 3, iterations: 4, epochs_per_iteration: 2}
 iql: {steps: 3000}
+snapshot_selection: {every: 250}

@@ -21,13 +21,16 @@ namespace {
 
 const char* kUsage =
     "usage: prec policy offline-rl --pool FILE [--config FILE] [--config-dir DIR] [--steps N]\n"
-    "                              [--episodes N] [--seed S] [--out policy.bin] [--quiet]\n"
+    "                              [--episodes N] [--seed S] [--reward-scaling MODE]\n"
+    "                              [--out policy.bin] [--quiet]\n"
     "  Trains IQL on the pool's env reward and reports the policy's D4RL-normalised return\n"
     "  over N seeded episodes (default 10) beside the pool's medium-tier mean.\n"
     "  --config  run config whose iql: section is read (default DIR/paper.yaml, DIR = ./config\n"
     "            or the installed share/prec/config)\n"
     "  --steps   gradient steps (default: iql.steps of the config)\n"
     "  --seed    IQL seed and rollout seed (default: iql.seed)\n"
+    "  --reward-scaling  default return_range, the IQL reference's D4RL rule: the env reward\n"
+    "            carries its own alive bonus (the config's mode is for learned rewards)\n"
     "  --out     also save the trained policy (kind prec_policy)\n";
 
 double mean(const std::vector<double>& v) {
@@ -40,6 +43,7 @@ int offlineRl(const Flags& f) {
       policy::iqlConfigFrom(Config::load(configFile(f, "config", "paper.yaml")).section("iql"));
   config.steps = f.getInt("steps", config.steps);
   config.seed = static_cast<std::uint64_t>(f.getInt("seed", static_cast<long long>(config.seed)));
+  config.reward_scaling = f.get("reward-scaling", "return_range");
   const long long episodes = f.getInt("episodes", 10);
   if (episodes < 1) throw Error(msg("--episodes: value ", episodes, " is not >= 1"));
   const std::string out = f.get("out", "");
@@ -112,8 +116,9 @@ int runPolicy(const std::vector<std::string>& args) {
     std::fprintf(stderr, "%s", kUsage);
     return 2;
   }
-  return offlineRl(Flags(
-      args, 2, {"pool", "config", "config-dir", "steps", "episodes", "seed", "out", "quiet"}));
+  return offlineRl(Flags(args, 2,
+                         {"pool", "config", "config-dir", "steps", "episodes", "seed",
+                          "reward-scaling", "out", "quiet"}));
 }
 
 const bool kRegistered =

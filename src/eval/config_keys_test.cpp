@@ -19,6 +19,7 @@
 #include "learning/reward_heads.h"
 #include "learning/spr.h"
 #include "pipeline/learner_config.h"
+#include "pipeline/snapshot_selection.h"
 #include "users/descriptors.h"
 #include "users/noise.h"
 #include "users/preference_dists.h"
@@ -65,6 +66,8 @@ Loaders runConfigLoaders() {
       {"baselines", [](const ConfigSection& s) { learning::baselinesConfigFrom(s); }},
       {"data", [](const ConfigSection& s) { users::dataConfigFrom(s); }},
       {"noise", [](const ConfigSection& s) { users::noiseConfigFrom(s); }},
+      {"snapshot_selection",
+       [](const ConfigSection& s) { pipeline::snapshotSelectionConfigFrom(s); }},
   };
 #ifdef PREC_HAS_IQL
   l["iql"] = [](const ConfigSection& s) { policy::iqlConfigFrom(s); };

@@ -1,7 +1,12 @@
 #include "pipeline/deploy_stages.h"
 
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "data/pool.h"
 #include "deploy/bundle.h"
@@ -28,10 +33,34 @@ std::vector<std::string> userIds(const EmCheckpoint& em, const std::vector<int>&
   return ids;
 }
 
-std::string policyName(int c) { return "policy_" + std::to_string(c) + ".bin"; }
-std::string headName(int c) { return "head_" + std::to_string(c) + ".bin"; }
+// Rollout threads of snapshot selection: the two cores.
+constexpr int kSelectionThreads = 2;
+
+std::string policyName(int c) {
+  return "policy_" + std::to_string(c) + ".bin";
+}
+std::string headName(int c) {
+  return "head_" + std::to_string(c) + ".bin";
+}
 constexpr const char* kEncoderName = "encoder.bin";
 constexpr const char* kReportName = "report.md";
+
+// Cluster c's learned per-step reward: the mean logit of its head ensemble on the frozen
+// encoder's features of each (state, action) column.
+deploy::ClusterRewardFn clusterReward(learning::Encoder& encoder, learning::RewardHeads& heads,
+                                      int c) {
+  return [&encoder, &heads, c](const Eigen::MatrixXf& states, const Eigen::MatrixXf& actions) {
+    const nn::Matrix features = encoder.encode(states, actions);
+    return Eigen::VectorXf(heads.stepRewards(c, features).transpose());
+  };
+}
+
+nlohmann::ordered_json scoreJson(const SnapshotScore& s) {
+  return {{"step", s.step},
+          {"ended_early", s.ended_early},
+          {"episodes", s.episodes},
+          {"reward_per_step", s.reward_per_step}};
+}
 
 }  // namespace
 
@@ -42,8 +71,60 @@ std::vector<int> servedClusters(const std::vector<int>& z, int k, deploy::EmptyC
   return served;
 }
 
-deploy::GateResult validateStage(Run& run, learning::Encoder& encoder,
-                                 learning::RewardHeads& heads,
+void selectStage(Run& run, learning::Encoder& encoder, learning::RewardHeads& heads,
+                 const std::vector<int>& served) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const SnapshotSelectionConfig& config = run.cfg.snapshot_selection;
+  const std::vector<long> steps = candidateSteps(run.cfg.iql.steps, config.every);
+  for (std::size_t i = 0; i < served.size(); ++i) {
+    const int c = served[i];
+    if (fs::exists(run.dir.policy(c))) continue;  // chosen before a resume
+    checkCancel(run.cancel, msg("snapshot selection of cluster ", c));
+    const deploy::ClusterRewardFn reward = clusterReward(encoder, heads, c);
+    // Rollouts on kSelectionThreads threads (each candidate its own policy and env); the
+    // rewards after, on this thread, since the encoder and heads reuse their workspaces.
+    std::vector<std::vector<world::RolloutEpisode>> episodes(steps.size());
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    auto roll = [&] {
+      for (std::size_t j; (j = next++) < steps.size();) {
+        try {
+          policy::Policy candidate = policy::Policy::load(run.dir.snapshot(c, steps[j]).string());
+          episodes[j] = selectionEpisodes(run.request.env, candidate, config);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+        }
+      }
+    };
+    std::vector<std::thread> threads;
+    for (int t = 1; t < kSelectionThreads; ++t) threads.emplace_back(roll);
+    roll();
+    for (std::thread& t : threads) t.join();
+    if (failure) std::rethrow_exception(failure);
+    std::vector<SnapshotScore> scores;
+    for (std::size_t j = 0; j < steps.size(); ++j)
+      scores.push_back(scoreEpisodes(steps[j], episodes[j], reward));
+    const std::size_t chosen = chooseSnapshot(scores, run.cfg.gate.max_termination_rate);
+    nlohmann::ordered_json j{{"chosen_step", scores[chosen].step},
+                             {"max_early_rate", run.cfg.gate.max_termination_rate},
+                             {"candidates", nlohmann::ordered_json::array()}};
+    for (const SnapshotScore& s : scores) j["candidates"].push_back(scoreJson(s));
+    writeTextAtomically(run.dir.selection(c), j.dump(1) + "\n");
+    writeAtomically(run.dir.policy(c), [&](const std::string& tmp) {
+      fs::copy_file(run.dir.snapshot(c, scores[chosen].step), tmp,
+                    fs::copy_options::overwrite_existing);
+    });
+    run.progress.report(
+        "select", c, 0.985, double(i + 1) / double(served.size()), 0,
+        msg("cluster ", c, ": step ", scores[chosen].step, " (", scores[chosen].ended_early, " of ",
+            scores[chosen].episodes, " selection episodes ended early)"));
+  }
+  run.timer.add("select", secondsSince(t0));
+}
+
+deploy::GateResult validateStage(Run& run, learning::Encoder& encoder, learning::RewardHeads& heads,
                                  const learning::LabelledSegments& heldout, const EmCheckpoint& em,
                                  const std::vector<int>& served) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -70,11 +151,7 @@ deploy::GateResult validateStage(Run& run, learning::Encoder& encoder,
         p->actBatch(states, actions);
       };
       g.policy_act = [p](const float* obs, float* action) { p->act(obs, action); };
-      g.reward = [&encoder, &heads, c](const Eigen::MatrixXf& states,
-                                       const Eigen::MatrixXf& actions) {
-        const nn::Matrix features = encoder.encode(states, actions);
-        return Eigen::VectorXf(heads.stepRewards(c, features).transpose());
-      };
+      g.reward = clusterReward(encoder, heads, c);
       g.heldout = learning::heldOutAccuracy(heads, c, heldout, rows);
     }
     clusters.push_back(std::move(g));
@@ -87,8 +164,7 @@ deploy::GateResult validateStage(Run& run, learning::Encoder& encoder,
   return result;
 }
 
-std::string bundleStage(Run& run, const deploy::GateResult& gate,
-                        const std::vector<int>& served) {
+std::string bundleStage(Run& run, const deploy::GateResult& gate, const std::vector<int>& served) {
   const auto t0 = std::chrono::steady_clock::now();
   deploy::Manifest m;
   m.run_id = run.run_id;
@@ -114,8 +190,10 @@ std::string bundleStage(Run& run, const deploy::GateResult& gate,
     if (std::find(served.begin(), served.end(), g.index) != served.end()) {
       c.policy = deploy::BundleFileRef{policyName(g.index), ""};
       c.head = deploy::BundleFileRef{headName(g.index), ""};
-      files.push_back(deploy::BundleFile::copyOf(policyName(g.index), run.dir.policy(g.index).string()));
-      files.push_back(deploy::BundleFile::copyOf(headName(g.index), run.dir.heads(g.index).string()));
+      files.push_back(
+          deploy::BundleFile::copyOf(policyName(g.index), run.dir.policy(g.index).string()));
+      files.push_back(
+          deploy::BundleFile::copyOf(headName(g.index), run.dir.heads(g.index).string()));
     }
     m.clusters.push_back(std::move(c));
   }

@@ -2,9 +2,11 @@
 // requests refused before any work, and a run killed with SIGKILL mid-IQL that resumes to
 // policies bit-identical to an uninterrupted run's.
 #include <gtest/gtest.h>
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <atomic>
 #include <chrono>
@@ -58,12 +60,14 @@ class PipelineTrain : public ::testing::Test {
  protected:
   void SetUp() override {
     root_ = fs::temp_directory_path() /
-            ("prec_pipeline_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+            ("prec_pipeline_" +
+             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(root_);
     fs::create_directories(root_);
     labels_ = writeLabels(root_, 6, 6);
     keys_ = deploy::generateKeyPair((root_ / "keys").string());
-    signing_ = "deploy: {signing_key: " + keys_.secret_key + ", public_keys: [" + keys_.public_key + "]}";
+    signing_ =
+        "deploy: {signing_key: " + keys_.secret_key + ", public_keys: [" + keys_.public_key + "]}";
   }
   void TearDown() override { fs::remove_all(root_); }
   TrainRequest request(const std::string& name) const {
@@ -138,15 +142,27 @@ TEST_F(PipelineTrain, WritesASignedBundleThatVerifiesWithTheDeployersKey) {
   const deploy::BundleVerdict v =
       deploy::verifyBundle(result.bundle_dir, {deploy::loadPublicKey(keys_.public_key)});
   EXPECT_TRUE(v.accepted) << v.summary();
-  const deploy::Manifest m = deploy::loadBundle(result.bundle_dir, {deploy::loadPublicKey(keys_.public_key)});
+  const deploy::Manifest m =
+      deploy::loadBundle(result.bundle_dir, {deploy::loadPublicKey(keys_.public_key)});
   EXPECT_EQ(m.k, 2);
   EXPECT_EQ(m.env, "hopper");
   std::size_t users = 0;
   for (const deploy::ClusterManifest& c : m.clusters) users += c.users.size();
   EXPECT_EQ(users, 6u);
+  // Snapshot selection (config/ci.yaml, every 100 steps) had one candidate in 50 steps, the
+  // last step's, and each cluster serves the candidate its selection file names.
+  for (int c = 0; c < 2; ++c) {
+    const RunDir dir(r.run_dir);
+    ASSERT_TRUE(fs::exists(dir.selection(c))) << "cluster " << c;
+    const auto j = nlohmann::json::parse(readText(dir.selection(c)));
+    EXPECT_EQ(j.at("candidates").size(), 1u);
+    EXPECT_EQ(j.at("chosen_step").get<long>(), 50);
+    EXPECT_EQ(bytes(dir.policy(c)), bytes(dir.snapshot(c, 50)));
+  }
   // Another key does not verify it.
   const deploy::KeyPairFiles other = deploy::generateKeyPair((root_ / "other").string());
-  EXPECT_FALSE(deploy::verifyBundle(result.bundle_dir, {deploy::loadPublicKey(other.public_key)}).accepted);
+  EXPECT_FALSE(
+      deploy::verifyBundle(result.bundle_dir, {deploy::loadPublicKey(other.public_key)}).accepted);
   // A signing key that is missing is an error, never an unsigned bundle.
   TrainRequest nokey = request("nokey");
   nokey.config_yaml = "{iql: {steps: 20, hidden: [16]}, deploy: {signing_key: /nonexistent/k.key}}";
@@ -195,7 +211,8 @@ TEST_F(PipelineTrain, KilledMidIqlResumesToBitIdenticalPolicies) {
 
 TEST_F(PipelineTrain, CancelledMidIqlStopsSoonAndResumesBitIdentically) {
   // No step checkpoint inside the run: the cancel itself must checkpoint where it stopped.
-  const std::string kSteps = "{iql: {steps: 600, checkpoint_every: 0, hidden: [64, 64]}, " + signing_ + "}";
+  const std::string kSteps =
+      "{iql: {steps: 600, checkpoint_every: 0, hidden: [64, 64]}, " + signing_ + "}";
   TrainRequest whole = request("whole");
   whole.config_yaml = kSteps;
   train(whole);
@@ -204,16 +221,17 @@ TEST_F(PipelineTrain, CancelledMidIqlStopsSoonAndResumesBitIdentically) {
   cancelled.config_yaml = kSteps;
   std::atomic<bool> cancel{false};
   long step_at_cancel = -1, last_step = -1;
-  EXPECT_THROW(train(cancelled,
-                     [&](const TrainProgress& p) {
-                       if (p.stage != "iql") return;
-                       last_step = std::lround(p.stage_progress * 600);
-                       if (p.cluster == 0 && last_step >= 200 && !cancel) {
-                         step_at_cancel = last_step;
-                         cancel = true;
-                       }
-                     },
-                     &cancel),
+  EXPECT_THROW(train(
+                   cancelled,
+                   [&](const TrainProgress& p) {
+                     if (p.stage != "iql") return;
+                     last_step = std::lround(p.stage_progress * 600);
+                     if (p.cluster == 0 && last_step >= 200 && !cancel) {
+                       step_at_cancel = last_step;
+                       cancel = true;
+                     }
+                   },
+                   &cancel),
                Cancelled);
   ASSERT_GE(step_at_cancel, 200);
   EXPECT_LT(last_step, step_at_cancel + 300) << "the cancel was not seen within a few slices";

@@ -31,6 +31,13 @@ class RunDir {
   std::filesystem::path policy(int k) const {
     return root_ / "iql" / ("policy_" + std::to_string(k) + ".bin");
   }
+  // A candidate policy of snapshot selection, and the scores and choice (selection_<k>.json).
+  std::filesystem::path snapshot(int k, long step) const {
+    return root_ / "iql" / ("snapshot_" + std::to_string(k) + "_" + std::to_string(step) + ".bin");
+  }
+  std::filesystem::path selection(int k) const {
+    return root_ / "iql" / ("selection_" + std::to_string(k) + ".json");
+  }
   std::filesystem::path iqlLog(int k) const {
     return root_ / "iql" / ("losses_" + std::to_string(k) + ".json");
   }

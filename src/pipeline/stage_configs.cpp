@@ -9,6 +9,7 @@ StageConfigs readStageConfigs(const Config& config) {
   c.clustering = learning::clusteringConfigFrom(config);
   c.iql = policy::iqlConfigFrom(config.section("iql"));
   c.iql.validate();
+  c.snapshot_selection = snapshotSelectionConfigFrom(config.section("snapshot_selection"));
   c.gate = deploy::gateConfigFrom(config.section("gate"));
   c.deploy = deploy::deployConfigFrom(config.section("deploy"));
   return c;

@@ -5,6 +5,7 @@
 #include "deploy/gate.h"
 #include "learning/baselines/clustering_method.h"
 #include "learning/spr.h"
+#include "pipeline/snapshot_selection.h"
 #include "policy/iql.h"
 #include "util/config.h"
 
@@ -14,6 +15,7 @@ struct StageConfigs {
   learning::SprConfig spr;
   learning::ClusteringConfig clustering;  // baselines (em.init), reward heads, leaky EM
   policy::IqlConfig iql;
+  SnapshotSelectionConfig snapshot_selection;
   deploy::GateConfig gate;
   deploy::DeployConfig deploy;
 };

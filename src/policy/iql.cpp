@@ -40,6 +40,14 @@ nn::MlpConfig netShape(int in, const std::vector<int>& hidden, int out) {
   return c;
 }
 
+// The reward_scaling modes (docs/iql.md, "Design choices").
+void requireRewardScaling(const std::string& mode) {
+  for (const char* known : {"return_range", "nonnegative_return_range", "standardize", "none"})
+    if (mode == known) return;
+  throw Error(msg("iql.reward_scaling: value '", mode,
+                  "' is not one of return_range, nonnegative_return_range, standardize, none"));
+}
+
 nn::AdamWConfig adamConfig(double lr) {
   nn::AdamWConfig c;  // Adam: AdamW without weight decay
   c.lr = lr;
@@ -82,10 +90,7 @@ void IqlConfig::validate() const {
   if (actor_lr_schedule != "cosine" && actor_lr_schedule != "constant")
     throw Error(msg("iql.actor_lr_schedule: value '", actor_lr_schedule,
                     "' is not one of cosine, constant"));
-  if (reward_scaling != "return_range" && reward_scaling != "standardize" &&
-      reward_scaling != "none")
-    throw Error(msg("iql.reward_scaling: value '", reward_scaling,
-                    "' is not one of return_range, standardize, none"));
+  requireRewardScaling(reward_scaling);
   if (!(log_std_min < log_std_max) || !std::isfinite(log_std_min) || !std::isfinite(log_std_max))
     throw Error(msg("iql.log_std_min / log_std_max: values ", log_std_min, " / ", log_std_max,
                     " are not finite with min < max"));
@@ -191,21 +196,26 @@ IqlDataset iqlDatasetFrom(const data::Pool& pool, const std::vector<float>& rewa
 
 RewardScale rewardScaleOf(const IqlDataset& data, const std::string& mode) {
   if (mode == "none") return {};
-  if (mode == "return_range") {
+  if (mode == "return_range" || mode == "nonnegative_return_range") {
     if (data.episode_starts.empty())
-      throw Error("iql reward_scaling: return_range needs the dataset's episodes (it has none)");
+      throw Error(msg("iql reward_scaling: ", mode, " needs the dataset's episodes (it has none)"));
+    // nonnegative_return_range first shifts every reward by -min, so no step is worth less
+    // than ending the episode; the returns are then those of the shifted rewards.
+    const double shift =
+        mode == "return_range" ? 0.0 : -static_cast<double>(data.rewards.minCoeff());
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (std::size_t e = 0; e < data.episode_starts.size(); ++e) {
       double ret = 0;
       for (std::int64_t i = 0; i < data.episode_lengths[e]; ++i)
-        ret += data.rewards(0, data.episode_starts[e] + i);
+        ret += data.rewards(0, data.episode_starts[e] + i) + shift;
       lo = std::min(lo, ret);
       hi = std::max(hi, ret);
     }
     if (!(hi - lo > 1e-9))
-      throw Error(msg("iql reward_scaling: return_range: episode returns span [", lo, ", ", hi,
+      throw Error(msg("iql reward_scaling: ", mode, ": episode returns span [", lo, ", ", hi,
                       "], nothing to scale by (use standardize or none)"));
-    return {1000.0 / (hi - lo), 0.0};
+    const double scale = 1000.0 / (hi - lo);
+    return {scale, shift * scale};
   }
   if (mode == "standardize") {
     const double mean = data.rewards.cast<double>().mean();
@@ -216,8 +226,8 @@ RewardScale rewardScaleOf(const IqlDataset& data, const std::string& mode) {
     const double inv = 1.0 / std::sqrt(var);
     return {inv, -mean * inv};
   }
-  throw Error(
-      msg("iql.reward_scaling: value '", mode, "' is not one of return_range, standardize, none"));
+  requireRewardScaling(mode);
+  return {};  // not reached: requireRewardScaling threw
 }
 
 // ---- losses ----

@@ -90,6 +90,13 @@ TEST(IqlDataset, FromPoolKeepsOneColumnPerTransitionAndTerminalsNotTimeouts) {
   EXPECT_EQ(d.terminals(0, 2), 0);  // a timeout is not a terminal
   // Returns 11 and 7: return_range scales by 1000 / 4.
   EXPECT_DOUBLE_EQ(rewardScaleOf(d, "return_range").scale, 250.0);
+  EXPECT_DOUBLE_EQ(rewardScaleOf(d, "return_range").shift, 0.0);
+  // nonnegative_return_range shifts by -min = -5 first: rewards 0, 1, 2, returns 1 and 2, so
+  // r' = (r - 5) * 1000 / 1, and the smallest step reward becomes 0.
+  const RewardScale nonneg = rewardScaleOf(d, "nonnegative_return_range");
+  EXPECT_DOUBLE_EQ(nonneg.scale, 1000.0);
+  EXPECT_DOUBLE_EQ(nonneg.shift, -5000.0);
+  EXPECT_DOUBLE_EQ(5 * nonneg.scale + nonneg.shift, 0.0);
   EXPECT_THROW(iqlDatasetFrom(pool, {1, 2}), Error);
   pool.actions[1] = 1.5f;
   try {
@@ -103,8 +110,12 @@ TEST(IqlDataset, FromPoolKeepsOneColumnPerTransitionAndTerminalsNotTimeouts) {
 TEST(IqlTrainer, BanditFindsTheKnownBestAction) {
   // The behaviour is uniform; the best action is +-0.6 depending on s0. The AWR weights
   // must move the deterministic action there (the behaviour's mean action is 0).
+  // Every step is terminal, so a reward shift only offsets Q: the test keeps the IQL
+  // reference's multiply-only return_range.
   const IqlDataset data = banditDataset(4000, 2, 1, 11);
-  IqlTrainer trainer(data, smallConfig(2500));
+  IqlConfig config = smallConfig(2500);
+  config.reward_scaling = "return_range";
+  IqlTrainer trainer(data, config);
   trainer.runSteps(2500);
   Policy policy = trainer.policy();
   double err = 0, baseline = 0;

@@ -28,9 +28,13 @@ ProgressBar::ProgressBar(std::string label, std::uint64_t total, bool enabled)
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
 
-ProgressBar::~ProgressBar() { finish(); }
+ProgressBar::~ProgressBar() {
+  finish();
+}
 
-void ProgressBar::advance(std::uint64_t n) { set(done_ + n); }
+void ProgressBar::advance(std::uint64_t n) {
+  set(done_ + n);
+}
 
 void ProgressBar::set(std::uint64_t done) {
   done_ = std::min(done, total_);
@@ -42,7 +46,9 @@ void ProgressBar::set(std::uint64_t done) {
   draw(false);
 }
 
-void ProgressBar::setNote(const std::string& note) { note_ = note; }
+void ProgressBar::setNote(const std::string& note) {
+  note_ = note;
+}
 
 void ProgressBar::finish() {
   if (finished_) return;
@@ -70,10 +76,11 @@ void ProgressBar::draw(bool force) {
   int filled = static_cast<int>(frac * kWidth);
   std::string bar(filled, '#');
   bar.resize(kWidth, '.');
-  std::fprintf(stderr, "%s%s [%s] %5.1f%% %llu/%llu %.1f/s elapsed %s eta %s %s%s", tty_ ? "\r" : "",
-               label_.c_str(), bar.c_str(), 100 * frac, static_cast<unsigned long long>(done_),
-               static_cast<unsigned long long>(total_), rate, formatSeconds(elapsed).c_str(),
-               formatSeconds(eta).c_str(), note_.c_str(), tty_ ? "\033[K" : "\n");
+  std::fprintf(stderr, "%s%s [%s] %5.1f%% %llu/%llu %.1f/s elapsed %s eta %s %s%s",
+               tty_ ? "\r" : "", label_.c_str(), bar.c_str(), 100 * frac,
+               static_cast<unsigned long long>(done_), static_cast<unsigned long long>(total_),
+               rate, formatSeconds(elapsed).c_str(), formatSeconds(eta).c_str(), note_.c_str(),
+               tty_ ? "\033[K" : "\n");
   std::fflush(stderr);
 }
 

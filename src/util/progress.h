@@ -29,7 +29,7 @@ class ProgressBar {
   bool tty_;
   bool finished_ = false;
   int last_decile_ = -1;
-  bool started_ = false;        // set by the first update
+  bool started_ = false;         // set by the first update
   std::uint64_t base_done_ = 0;  // done_ at the first update
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_draw_;
