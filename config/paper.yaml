@@ -85,3 +85,7 @@ deploy:                   # ours: signed policy bundles (docs/deploy.md)
   # bundled, not served; keep: bundled and validated like the others). Not em.empty_clusters,
   # which is what EM itself does with such a cluster while fitting.
   empty_clusters: drop
+  # withhold | include: what the deployer does with a cluster whose policy failed the gate
+  # (withhold: the bundle carries no policy for it and the server assigns its users but serves
+  # them nothing, saying why; include: the policy is bundled, so the bundle is refused).
+  failed_clusters: withhold

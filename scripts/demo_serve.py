@@ -100,20 +100,23 @@ def main():
 
     rospy.wait_for_service('set_active_user', a.timeout)
     activate = rospy.ServiceProxy('set_active_user', SetActiveUser)
-    driven = 0
+    driven = activated = 0
     for user, _ in users:
         r = activate(user_id=user)
         if not r.success:
             print('demo_serve: set_active_user %s refused: %s' % (user, r.message))
             continue
+        activated += 1
         before = actions.count
         time.sleep(a.seconds_per_user)
         n = actions.count - before
         driven += int(n > 0)
         print('demo_serve: %-16s cluster %d drives the sim: %d actions in %.1f s'
               % (user, r.cluster, n, a.seconds_per_user))
-    print('demo_serve: %d of %d users drove the sim' % (driven, len(users)))
-    return 0 if driven == len(users) else 1
+    # A user of a withheld cluster (its policy failed the gate) is refused, by design.
+    print('demo_serve: %d of %d users drove the sim (%d refused: no validated policy for them)'
+          % (driven, len(users), len(users) - activated))
+    return 0 if activated > 0 and driven == activated else 1
 
 
 if __name__ == '__main__':

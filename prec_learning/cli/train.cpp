@@ -71,7 +71,9 @@ int runTrain(const std::vector<std::string>& args) {
   for (const pipeline::ClusterOutcome& c : result.clusters)
     std::printf("  cluster %d: %zu users%s, %s\n", c.cluster, c.users.size(),
                 c.empty ? " (empty)" : "",
-                c.validated ? "validated" : ("NOT validated: " + c.failed_check).c_str());
+                c.validated  ? "validated"
+                : c.withheld ? ("withheld, NOT validated: " + c.failed_check).c_str()
+                             : ("NOT validated: " + c.failed_check).c_str());
   if (!result.bundle_dir.empty()) std::printf("bundle: %s\n", result.bundle_dir.c_str());
   std::printf("wall time per stage (s, summed over resumes):");
   for (const auto& [stage, s] : result.stage_seconds) std::printf("  %s %.1f", stage.c_str(), s);

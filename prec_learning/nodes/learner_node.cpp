@@ -101,13 +101,15 @@ prec_msgs::PolicyBundle bundleMessage(const std::string& dir) {
   m.k = static_cast<std::uint32_t>(manifest.k);
   m.bundle_dir = dir;
   for (const prec::deploy::ClusterManifest& c : manifest.clusters) {
-    if (!c.served()) continue;
+    if (!c.head) continue;  // dropped (empty); a withheld cluster sends its head, no policy
     prec_msgs::PolicyArtifact p;
     p.cluster = static_cast<std::uint32_t>(c.index);
     p.format_version = "prec_policy";
-    p.path = c.policy->file;
-    p.weights = bytesOf(prec::deploy::readBundleFile(dir, *c.policy));
-    p.sha256 = c.policy->sha256;
+    if (c.policy) {
+      p.path = c.policy->file;
+      p.weights = bytesOf(prec::deploy::readBundleFile(dir, *c.policy));
+      p.sha256 = c.policy->sha256;
+    }
     p.head_path = c.head->file;
     p.head_weights = bytesOf(prec::deploy::readBundleFile(dir, *c.head));
     p.head_sha256 = c.head->sha256;

@@ -68,7 +68,7 @@ class Pipeline(unittest.TestCase):
             self.assertTrue(result.validated, result.verdict)
             self.assertTrue(goal.feedback, 'no feedback')
             self.assertEqual(sorted(set(goal.stages())),
-                             sorted({'spr', 'em', 'relabel', 'iql', 'validate', 'bundle'}))
+                             sorted({'spr', 'em', 'relabel', 'iql', 'select', 'validate', 'bundle'}))
             u.wait(lambda: bundles and tables, 10, 'policy_bundle and cluster_assignment')
             b = bundles[-1]
             self.assertEqual((b.run_id, b.env, b.k), ('pipeline', 'hopper', 2))

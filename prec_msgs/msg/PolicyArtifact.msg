@@ -1,7 +1,7 @@
 # One cluster's deployable policy and the reward heads that define the cluster.
 uint32 cluster
 string format_version      # version of the policy weight format
-string path                # the policy's file in the bundle (as the manifest lists it)
+string path                # the policy's file in the bundle (as the manifest lists it); "" for a withheld cluster
 uint8[] weights            # serialised policy weights
 string sha256              # hex sha256 of weights
 string head_path           # the cluster's reward-head ensemble file in the bundle

@@ -271,9 +271,9 @@ bool PolicyServer::onAssignUser(prec_msgs::AssignUser::Request& req,
         bundle->assigner->assign(labels, config_.min_labels, suggest);
     const int k = bundle->manifest.k;
     Eigen::VectorXd gamma = Eigen::VectorXd::Zero(k);
-    for (std::size_t i = 0; i < bundle->served.size(); ++i)
-      gamma[bundle->served[i]] = a.e_step.gamma[static_cast<Eigen::Index>(i)];
-    const int cluster = bundle->served[static_cast<std::size_t>(a.e_step.cluster)];
+    for (std::size_t i = 0; i < bundle->assignable.size(); ++i)
+      gamma[bundle->assignable[i]] = a.e_step.gamma[static_cast<Eigen::Index>(i)];
+    const int cluster = bundle->assignable[static_cast<std::size_t>(a.e_step.cluster)];
     res.cluster = static_cast<std::uint32_t>(cluster);
     for (int c = 0; c < k; ++c) res.responsibilities.push_back(static_cast<float>(gamma[c]));
     res.confidence = static_cast<float>(a.confidence);
@@ -310,8 +310,14 @@ bool PolicyServer::onSetActiveUser(prec_msgs::SetActiveUser::Request& req,
     return true;
   }
   if (bundle_->servedIndex(e->cluster) < 0) {
-    res.message = msg("user_id: '", req.user_id, "' is in cluster ", e->cluster,
-                      ", which the bundle does not serve");
+    const auto& clusters = bundle_->manifest.clusters;
+    const bool withheld = e->cluster >= 0 && e->cluster < static_cast<int>(clusters.size()) &&
+                          clusters[static_cast<std::size_t>(e->cluster)].withheld;
+    res.message = withheld ? msg("user_id: '", req.user_id, "' is in cluster ", e->cluster,
+                                 ", whose policy failed the validation gate and is withheld: "
+                                 "there is no validated policy to serve")
+                           : msg("user_id: '", req.user_id, "' is in cluster ", e->cluster,
+                                 ", which the bundle does not serve");
     return true;
   }
   active_user_ = req.user_id;

@@ -272,17 +272,31 @@ BundleVerdict verify(const std::string& dir, const std::vector<PublicKey>& trust
     v.check("sha256 " + ref->file, ok, detail, Refusal::kHashMismatch, ref->file);
   }
 
+  int served = 0;
   for (const ClusterManifest& c : m.clusters) {
     const std::string name = msg("cluster ", c.index);
+    if (c.withheld) {
+      std::string detail;
+      failedValidation(c, &detail);
+      v.check(name + " withheld", true,
+              msg(c.users.size(), " users, no policy: not served (failed ", detail, ")"),
+              Refusal::kNone, "");
+      continue;
+    }
     if (!c.served()) {
       v.check(name + " dropped", true, "empty, no policy: not served", Refusal::kNone, "");
       continue;
     }
+    ++served;
     std::string detail;
     const std::string failed = failedValidation(c, &detail);
     v.check(name + " validated", failed.empty(), detail, Refusal::kUnvalidated, msg(c.index),
             failed);
   }
+  v.check("a cluster served", served > 0,
+          served > 0 ? msg(served, " of ", m.clusters.size(), " clusters served")
+                     : "every cluster is withheld or dropped: nothing to serve",
+          Refusal::kUnvalidated, "", "served");
   if (out) *out = std::move(m);
   return v.finish();
 }

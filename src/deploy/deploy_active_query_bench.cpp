@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
       if (static_cast<int>(labelled.size()) < max_labels)
         throw Error(msg("--new-users: user ", fresh.user_ids[u], " has ", labelled.size(),
                         " labels, --max-labels is ", max_labels));
-      const int truth = nearestCluster(user.w, centres, bundle.served);
+      const int truth = nearestCluster(user.w, centres, bundle.assignable);
       for (int t = 0; t < trials; ++t, ++runs) {
         std::mt19937_64 rng(nn::deriveSeed(nn::deriveSeed(u, t), kStreamQueryOrder));
         std::vector<std::int64_t> order = labelled;
@@ -111,9 +111,9 @@ int main(int argc, char** argv) {
           random_labels.segment.push_back(order[n - 1]);
           random_labels.value.push_back(user.label.at(order[n - 1]));
           const auto r = bundle.assigner->assign(random_labels, 1, 0);
-          right_random[n] += bundle.served[r.e_step.cluster] == truth;
+          right_random[n] += bundle.assignable[r.e_step.cluster] == truth;
           const auto a = bundle.assigner->assign(active_labels, 1, 1);
-          right_active[n] += bundle.served[a.e_step.cluster] == truth;
+          right_active[n] += bundle.assignable[a.e_step.cluster] == truth;
           const std::int64_t next = a.suggested.front();
           active_labels.segment.push_back(next);
           active_labels.value.push_back(user.label.at(next));

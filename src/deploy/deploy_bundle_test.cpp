@@ -67,13 +67,13 @@ TEST_F(DeployBundle, RoundTripIsAcceptedWithEveryCheckListedInOrder) {
   EXPECT_EQ(v.reason, Refusal::kNone);
   EXPECT_NE(v.signed_by.find(keys_.public_key), std::string::npos) << v.signed_by;
   EXPECT_NE(v.signed_by.find(trusted_[0].fingerprint()), std::string::npos) << v.signed_by;
-  EXPECT_EQ(checkNames(v),
-            (std::vector<std::string>{
-                "manifest present", "signature present", "signature valid", "manifest well-formed",
-                "sha256 config.text", "sha256 policy_0.bin", "sha256 head_0.bin",
-                "sha256 policy_1.bin", "sha256 head_1.bin", "sha256 encoder.bin",
-                "sha256 validation_report.json",
-                "cluster 0 validated", "cluster 1 validated", "cluster 2 dropped"}));
+  EXPECT_EQ(
+      checkNames(v),
+      (std::vector<std::string>{
+          "manifest present", "signature present", "signature valid", "manifest well-formed",
+          "sha256 config.text", "sha256 policy_0.bin", "sha256 head_0.bin", "sha256 policy_1.bin",
+          "sha256 head_1.bin", "sha256 encoder.bin", "sha256 validation_report.json",
+          "cluster 0 validated", "cluster 1 validated", "cluster 2 dropped", "a cluster served"}));
   for (const BundleCheck& c : v.checks) EXPECT_TRUE(c.passed) << c.name << ": " << c.detail;
 
   const Manifest loaded = loadBundle(bundle_, trusted_);
@@ -83,15 +83,42 @@ TEST_F(DeployBundle, RoundTripIsAcceptedWithEveryCheckListedInOrder) {
   EXPECT_EQ(readAll(fs::path(bundle_) / "manifest.json"), manifestToJson(written));
 }
 
+TEST_F(DeployBundle, AWithheldClusterIsNotServedAndABundleServingNothingIsRefused) {
+  // Cluster 1 failed the gate: withheld, its head but no policy in the bundle.
+  Manifest m = testing::sampleManifest();
+  m.clusters[1].withheld = true;
+  m.clusters[1].policy.reset();
+  m.clusters[1].validation.checks[0] = testing::check("return", 0.3, 0.1);
+  m.clusters[1].validation.passed = false;
+  write(m);
+  BundleVerdict v = verify();
+  EXPECT_TRUE(v.accepted) << v.summary();
+  const std::vector<std::string> names = checkNames(v);
+  EXPECT_NE(std::find(names.begin(), names.end(), "cluster 1 withheld"), names.end());
+  EXPECT_EQ(std::find(names.begin(), names.end(), "cluster 1 validated"), names.end());
+
+  // Cluster 0 withheld too: nothing is left to serve.
+  m.clusters[0].withheld = true;
+  m.clusters[0].policy.reset();
+  m.clusters[0].validation.checks[0] = testing::check("return", 0.3, 0.1);
+  m.clusters[0].validation.passed = false;
+  fs::remove_all(bundle_);
+  write(m);
+  v = verify();
+  EXPECT_FALSE(v.accepted);
+  EXPECT_EQ(v.reason, Refusal::kUnvalidated);
+  EXPECT_EQ(v.failed_check, "served");
+}
+
 TEST_F(DeployBundle, AFlippedByteAnywhereInAnyFileIsRefusedWithTheRightReason) {
   write(testing::sampleManifest());
   std::vector<std::string> files;
   for (const auto& entry : fs::directory_iterator(bundle_))
     files.push_back(entry.path().filename());
   std::sort(files.begin(), files.end());
-  ASSERT_EQ(files,
-            (std::vector<std::string>{"encoder.bin", "head_0.bin", "head_1.bin", "manifest.json", "manifest.sig",
-                                      "policy_0.bin", "policy_1.bin", "validation_report.json"}));
+  ASSERT_EQ(files, (std::vector<std::string>{"encoder.bin", "head_0.bin", "head_1.bin",
+                                             "manifest.json", "manifest.sig", "policy_0.bin",
+                                             "policy_1.bin", "validation_report.json"}));
   for (const std::string& name : files) {
     const fs::path path = fs::path(bundle_) / name;
     const std::string original = readAll(path);
@@ -176,7 +203,7 @@ TEST_F(DeployBundle, AFailedCheckIsRefusedAndPassedTrueSetByHandIsNotSigned) {
   EXPECT_EQ(v.failed_check, "return");
   EXPECT_NE(v.summary().find("unvalidated (cluster 1, check return)"), std::string::npos)
       << v.summary();
-  EXPECT_TRUE(v.checks[v.checks.size() - 3].passed);  // cluster 0 is still listed as fine
+  EXPECT_TRUE(v.checks[v.checks.size() - 4].passed);  // cluster 0 is still listed as fine
 
   Manifest forged = written;
   forged.clusters[1].validation.checks[0].passed = true;
@@ -243,7 +270,7 @@ TEST_F(DeployBundle, AKeptEmptyClusterIsValidatedLikeTheOthers) {
   write(m);
   v = verify();
   EXPECT_TRUE(v.accepted) << v.summary();
-  EXPECT_EQ(v.checks.back().name, "cluster 2 validated");
+  EXPECT_EQ(v.checks[v.checks.size() - 2].name, "cluster 2 validated");
 }
 
 TEST_F(DeployBundle, NoSigningKeyMeansNoBundle) {

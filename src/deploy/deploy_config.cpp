@@ -18,6 +18,13 @@ DeployConfig deployConfigFrom(const ConfigSection& section) {
     config.empty_clusters = EmptyClusters::kKeep;
   else
     section.fail("empty_clusters", "is not one of drop, keep");
+  const std::string failed = section.get<std::string>("failed_clusters");
+  if (failed == "withhold")
+    config.failed_clusters = FailedClusters::kWithhold;
+  else if (failed == "include")
+    config.failed_clusters = FailedClusters::kInclude;
+  else
+    section.fail("failed_clusters", "is not one of withhold, include");
   section.rejectUnknown();
   return config;
 }

@@ -22,28 +22,41 @@ TEST(DeployConfigTest, PaperYamlHasADeploySection) {
 
 TEST(DeployConfigTest, ReadsEveryKey) {
   const DeployConfig d = fromYaml(
-      "deploy: {signing_key: k/s.key, public_keys: [a.pub, /b.pub], empty_clusters: keep}\n");
+      "deploy: {signing_key: k/s.key, public_keys: [a.pub, /b.pub], empty_clusters: keep, "
+      "failed_clusters: include}\n");
   EXPECT_EQ(d.signing_key, "k/s.key");
   EXPECT_EQ(d.public_keys, (std::vector<std::string>{"a.pub", "/b.pub"}));
   EXPECT_EQ(d.empty_clusters, EmptyClusters::kKeep);
-  EXPECT_EQ(
-      fromYaml("deploy: {signing_key: s, public_keys: [p], empty_clusters: drop}\n").empty_clusters,
-      EmptyClusters::kDrop);
+  EXPECT_EQ(d.failed_clusters, FailedClusters::kInclude);
+  EXPECT_EQ(fromYaml("deploy: {signing_key: s, public_keys: [p], empty_clusters: drop, "
+                     "failed_clusters: withhold}\n")
+                .empty_clusters,
+            EmptyClusters::kDrop);
 }
 
 TEST(DeployConfigTest, BadValuesAndUnknownKeysAreNamed) {
-  std::string e = errorOf(
-      [] { fromYaml("deploy: {signing_key: s, public_keys: [p], empty_clusters: reassign}\n"); });
+  std::string e = errorOf([] {
+    fromYaml(
+        "deploy: {signing_key: s, public_keys: [p], empty_clusters: reassign, failed_clusters: "
+        "withhold}\n");
+  });
   EXPECT_NE(e.find("deploy.empty_clusters: reassign is not one of drop, keep"), std::string::npos)
       << e;
-  e = errorOf(
-      [] { fromYaml("deploy: {signing_key: s, public_keys: [], empty_clusters: drop}\n"); });
+  e = errorOf([] {
+    fromYaml(
+        "deploy: {signing_key: s, public_keys: [], empty_clusters: drop, failed_clusters: "
+        "withhold}\n");
+  });
   EXPECT_NE(e.find("deploy.public_keys"), std::string::npos) << e;
   e = errorOf([] {
-    fromYaml("deploy: {signing_key: s, public_keys: [p], empty_clusters: drop, sign: true}\n");
+    fromYaml(
+        "deploy: {signing_key: s, public_keys: [p], empty_clusters: drop, failed_clusters: "
+        "withhold, sign: true}\n");
   });
   EXPECT_NE(e.find("deploy.sign"), std::string::npos) << e;
-  e = errorOf([] { fromYaml("deploy: {public_keys: [p], empty_clusters: drop}\n"); });
+  e = errorOf([] {
+    fromYaml("deploy: {public_keys: [p], empty_clusters: drop, failed_clusters: withhold}\n");
+  });
   EXPECT_NE(e.find("deploy.signing_key: missing"), std::string::npos) << e;
 }
 

@@ -87,8 +87,8 @@ TEST(DeployManifest, MissingUnknownAndMistypedFieldsAreNamedByPath) {
   EXPECT_EQ(problemOf(j), "seeds.em: is -1, expected a seed >= 0");
 
   j = good;
-  j["format_version"] = 2;
-  EXPECT_EQ(problemOf(j).rfind("format_version: is 2", 0), 0u) << problemOf(j);
+  j["format_version"] = 1;
+  EXPECT_EQ(problemOf(j).rfind("format_version: is 1", 0), 0u) << problemOf(j);
 
   const std::string e = errorOf([&] { manifestFromJson("{\"k\": "); });
   EXPECT_NE(e.find("manifest.json: not valid JSON"), std::string::npos) << e;
@@ -119,7 +119,19 @@ TEST(DeployManifest, InconsistentFieldsAreNamed) {
   j = good;
   j["clusters"][0]["policy"] = nullptr;
   j["clusters"][0]["head"] = nullptr;
-  EXPECT_EQ(problemOf(j), "clusters[0].policy: missing for a cluster with users");
+  EXPECT_EQ(problemOf(j), "clusters[0].policy: missing for a cluster with users (not withheld)");
+
+  // A withheld cluster: users, no policy, a failed validation (with or without its head).
+  j["clusters"][0]["withheld"] = true;
+  EXPECT_EQ(problemOf(j), "clusters[0].withheld: is true for a cluster that passed the gate");
+  j["clusters"][0]["validation"]["passed"] = false;
+  EXPECT_EQ(problemOf(j), "") << "a withheld cluster that failed the gate is well-formed";
+  j["clusters"][0]["head"] = good["clusters"][0]["head"];
+  EXPECT_EQ(problemOf(j), "") << "a withheld cluster keeps its head";
+  j = good;
+  j["clusters"][0]["withheld"] = true;
+  j["clusters"][0]["validation"]["passed"] = false;
+  EXPECT_EQ(problemOf(j), "clusters[0].withheld: is true for a cluster whose policy is bundled");
 
   j = good;
   j["clusters"][1]["policy"]["file"] = "../policy_0.bin";

@@ -144,6 +144,7 @@ ClusterManifest readCluster(const json& j, const std::string& path) {
     cluster.users.push_back(users[i].get<std::string>());
   }
   cluster.empty = r.boolean("empty");
+  cluster.withheld = r.boolean("withheld");
   cluster.policy = readOptionalFileRef(r, "policy");
   cluster.head = readOptionalFileRef(r, "head");
   ObjectReader v(r.at("validation"), r.field("validation"));
@@ -225,6 +226,7 @@ std::string manifestToJson(const Manifest& m) {
     clusters.push_back(json{{"index", c.index},
                             {"users", c.users},
                             {"empty", c.empty},
+                            {"withheld", c.withheld},
                             {"policy", optionalFileRefJson(c.policy)},
                             {"head", optionalFileRefJson(c.head)},
                             {"validation", {{"passed", c.validation.passed}, {"checks", checks}}}});
@@ -292,11 +294,16 @@ std::optional<ManifestProblem> checkManifest(const Manifest& m) {
     for (const std::string& user : c.users)
       if (!users.insert(user).second)
         return ManifestProblem{field + ".users", msg("user '", user, "' is in two clusters")};
-    if (c.policy.has_value() != c.head.has_value())
+    // A withheld cluster keeps its head (it still assigns users) but carries no policy.
+    if (c.policy.has_value() != c.head.has_value() && !(c.withheld && c.head && !c.policy))
       return ManifestProblem{field + (c.policy ? ".head" : ".policy"),
                              "missing (policy and head come together)"};
-    if (!c.empty && !c.served())
-      return ManifestProblem{field + ".policy", "missing for a cluster with users"};
+    if (!c.empty && !c.served() && !c.withheld)
+      return ManifestProblem{field + ".policy", "missing for a cluster with users (not withheld)"};
+    if (c.withheld && c.served())
+      return ManifestProblem{field + ".withheld", "is true for a cluster whose policy is bundled"};
+    if (c.withheld && c.validation.passed)
+      return ManifestProblem{field + ".withheld", "is true for a cluster that passed the gate"};
     if (c.policy)
       if (auto p = checkFileRef(*c.policy, field + ".policy", names)) return p;
     if (c.head)

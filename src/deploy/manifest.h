@@ -10,7 +10,7 @@
 
 namespace prec::deploy {
 
-inline constexpr int kManifestFormatVersion = 1;
+inline constexpr int kManifestFormatVersion = 2;  // 2: clusters[].withheld
 
 // A file inside the bundle directory: a plain name (no directories) and its content's hash.
 struct BundleFileRef {
@@ -37,7 +37,10 @@ struct ClusterManifest {
   int index = 0;
   std::vector<std::string> users;  // the user ids this cluster's policy serves
   bool empty = false;              // EM ended with no users in this cluster
-  // Both present (the cluster is served) or both absent (an empty cluster that was dropped).
+  // Its users' policy failed the gate and is not in the bundle: they are assigned, not served.
+  bool withheld = false;
+  // Both present (the cluster is served), both absent (an empty cluster that was dropped), or
+  // only the head (a withheld cluster: its head still assigns users).
   std::optional<BundleFileRef> policy;
   std::optional<BundleFileRef> head;  // the reward-head ensemble, for assigning new users
   ClusterValidation validation;
@@ -60,7 +63,7 @@ struct Manifest {
   // The frozen SPR encoder the heads read their features from: the policy server scores a new
   // user's labelled segments with it to assign them a cluster.
   BundleFileRef encoder;
-  BundleFileRef report;                        // the validation report
+  BundleFileRef report;  // the validation report
 };
 
 // The first thing wrong with a manifest: the field (a JSON path such as
@@ -82,7 +85,8 @@ Manifest manifestFromJson(const std::string& json_text);
 
 // The rules a manifest's fields must satisfy together: a supported format version, k >= 1 and
 // k clusters indexed 0..k-1, `empty` exactly when a cluster has no users, no user in two
-// clusters, a non-empty cluster served, policy and head both present or both absent, file names
+// clusters, a non-empty cluster served unless withheld, a withheld cluster neither served nor
+// validated, policy and head both present or both absent, file names
 // plain and distinct, every sha256 64 lowercase hex characters.
 std::optional<ManifestProblem> checkManifest(const Manifest& manifest);
 

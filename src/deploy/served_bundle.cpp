@@ -63,10 +63,13 @@ ServedBundle loadServedBundle(const std::string& dir, const std::vector<PublicKe
                     " (segment ids would name other segments)"));
   std::vector<nn::Ensemble> heads;
   for (const ClusterManifest& c : m.clusters) {
+    if (c.head) {
+      b.assignable.push_back(c.index);
+      heads.push_back(readObject<nn::Ensemble>(dir, *c.head, "ensemble"));
+    }
     if (!c.served()) continue;
     b.served.push_back(c.index);
     b.policies.push_back(readObject<policy::Policy>(dir, *c.policy, "prec_policy"));
-    heads.push_back(readObject<nn::Ensemble>(dir, *c.head, "ensemble"));
   }
   if (b.served.empty()) throw Error(msg("bundle ", dir, ": clusters: none is served"));
   for (const policy::Policy& p : b.policies)

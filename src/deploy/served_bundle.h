@@ -20,11 +20,14 @@ struct ServedBundle {
   std::string dir;
   Manifest manifest;
   BundleVerdict verdict;
-  std::vector<int> served;                    // cluster index of each policy / assigner cluster
-  std::vector<policy::Policy> policies;       // policies[i] serves cluster served[i]
-  std::unique_ptr<ClusterAssigner> assigner;  // clusters in `served` order
+  std::vector<int> served;               // cluster index of each policy
+  std::vector<policy::Policy> policies;  // policies[i] serves cluster served[i]
+  // Cluster index of each assigner cluster: the served ones and the withheld ones (their heads
+  // still assign users, who are then told that their cluster has no validated policy).
+  std::vector<int> assignable;
+  std::unique_ptr<ClusterAssigner> assigner;  // clusters in `assignable` order
 
-  // Position of `cluster` in `served`, or -1 for a dropped or unknown cluster.
+  // Position of `cluster` in `served`, or -1 for a dropped, withheld or unknown cluster.
   int servedIndex(int cluster) const;
   // Cluster index -> the user ids the manifest lists for it.
   std::vector<std::pair<std::string, int>> manifestUsers() const;

@@ -187,13 +187,18 @@ std::string bundleStage(Run& run, const deploy::GateResult& gate, const std::vec
     c.users = g.users;
     c.empty = g.empty;
     c.validation = g.validation;
+    c.withheld = !g.empty && !g.validation.passed &&
+                 run.cfg.deploy.failed_clusters == deploy::FailedClusters::kWithhold;
     if (std::find(served.begin(), served.end(), g.index) != served.end()) {
-      c.policy = deploy::BundleFileRef{policyName(g.index), ""};
+      // A withheld cluster keeps its head, so the server can still tell its users apart.
       c.head = deploy::BundleFileRef{headName(g.index), ""};
       files.push_back(
-          deploy::BundleFile::copyOf(policyName(g.index), run.dir.policy(g.index).string()));
-      files.push_back(
           deploy::BundleFile::copyOf(headName(g.index), run.dir.heads(g.index).string()));
+      if (!c.withheld) {
+        c.policy = deploy::BundleFileRef{policyName(g.index), ""};
+        files.push_back(
+            deploy::BundleFile::copyOf(policyName(g.index), run.dir.policy(g.index).string()));
+      }
     }
     m.clusters.push_back(std::move(c));
   }

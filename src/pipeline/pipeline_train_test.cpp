@@ -19,6 +19,7 @@
 
 #include "data/label_io.h"
 #include "deploy/bundle.h"
+#include "deploy/manifest.h"
 #include "deploy/signing.h"
 #include "pipeline/run_dir.h"
 #include "pipeline/train.h"
@@ -168,6 +169,33 @@ TEST_F(PipelineTrain, WritesASignedBundleThatVerifiesWithTheDeployersKey) {
   nokey.config_yaml = "{iql: {steps: 20, hidden: [16]}, deploy: {signing_key: /nonexistent/k.key}}";
   EXPECT_THROW(train(nokey), Error);
   EXPECT_FALSE(fs::exists(RunDir(nokey.run_dir).bundle()));
+}
+
+TEST_F(PipelineTrain, AClusterThatFailsTheGateIsWithheldFromTheBundle) {
+  // A reward margin no policy reaches: every cluster fails, so every cluster is withheld
+  // (deploy.failed_clusters: withhold), its head bundled and its policy not, and the bundle,
+  // serving nothing, is refused.
+  TrainRequest r = request("withheld");
+  r.config_yaml =
+      "{iql: {steps: 20, hidden: [16]}, gate: {reward_margin: 1.0e9}, " + signing_ + "}";
+  const TrainResult result = train(r);
+  EXPECT_FALSE(result.validated) << result.verdict;
+  ASSERT_EQ(result.clusters.size(), 2u);
+  for (const ClusterOutcome& c : result.clusters) {
+    EXPECT_TRUE(c.withheld) << "cluster " << c.cluster;
+    EXPECT_NE(c.failed_check.find("reward_margin"), std::string::npos) << c.failed_check;
+  }
+  const deploy::BundleVerdict v =
+      deploy::verifyBundle(result.bundle_dir, {deploy::loadPublicKey(keys_.public_key)});
+  EXPECT_FALSE(v.accepted);
+  EXPECT_EQ(v.failed_check, "served") << v.summary();
+  const deploy::Manifest m =
+      deploy::manifestFromJson(readText(fs::path(result.bundle_dir) / "manifest.json"));
+  for (const deploy::ClusterManifest& c : m.clusters) {
+    EXPECT_TRUE(c.withheld);
+    EXPECT_FALSE(c.policy.has_value());
+    EXPECT_TRUE(c.head.has_value());
+  }
 }
 
 TEST_F(PipelineTrain, KilledMidIqlResumesToBitIdenticalPolicies) {

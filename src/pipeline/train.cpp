@@ -378,22 +378,38 @@ TrainResult train(const TrainRequest& r,
   TrainResult result;
   result.run_id = run_id;
   result.bundle_dir = bundle;
-  result.validated = gate.passed;
+  const bool withhold = run.cfg.deploy.failed_clusters == deploy::FailedClusters::kWithhold;
+  int bundled = 0, withheld = 0;
   for (const deploy::ClusterGateResult& g : gate.clusters) {
     ClusterOutcome o;
     o.cluster = g.index;
     o.users = g.users;
     o.empty = g.empty;
     o.validated = g.validation.passed;
+    o.withheld = withhold && !g.empty && !o.validated;
     if (const deploy::ValidationCheck* f = g.firstFailed())
       o.failed_check = f->name + ": " + f->detail;
     else if (!o.validated)
       o.failed_check = "not served (empty, dropped)";
+    const bool is_served = std::find(served.begin(), served.end(), g.index) != served.end();
+    if (o.withheld)
+      ++withheld;
+    else if (is_served)
+      ++bundled;
     result.clusters.push_back(std::move(o));
   }
-  result.verdict = gate.passed ? msg("validated: ", served.size(), " of ", r.k,
-                                     " clusters served, every one passed the gate")
-                               : "NOT validated: a served cluster failed the gate (see the report)";
+  result.validated = bundled > 0 && (gate.passed || withhold);
+  if (!result.validated)
+    result.verdict = bundled == 0
+                         ? "NOT validated: no cluster passed the gate, nothing to serve"
+                         : "NOT validated: a served cluster failed the gate (see the report)";
+  else if (withheld == 0)
+    result.verdict =
+        msg("validated: ", bundled, " of ", r.k, " clusters served, every one passed the gate");
+  else
+    result.verdict =
+        msg("validated: ", bundled, " of ", r.k, " clusters served, every one passed the gate; ",
+            withheld, " withheld (failed the gate: their users are assigned, not served)");
   result.user_ids = em.user_ids;
   result.assignment = em.result.z;
   for (Eigen::Index i = 0; i < em.result.gamma.rows(); ++i)  // row-major N x K

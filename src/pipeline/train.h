@@ -28,11 +28,11 @@ struct TrainRequest {
 
 // Progress over the whole run, as the actionlib feedback and the progress bars show it.
 struct TrainProgress {
-  std::string stage;       // spr | em | relabel | iql | validate | bundle
-  int cluster = -1;        // the IQL cluster, or -1
-  double progress = 0;     // [0, 1] over the whole run
+  std::string stage;    // spr | em | relabel | iql | validate | bundle
+  int cluster = -1;     // the IQL cluster, or -1
+  double progress = 0;  // [0, 1] over the whole run
   double stage_progress = 0;
-  double objective = 0;    // SPR loss, leaky ELBO or the IQL losses' sum
+  double objective = 0;     // SPR loss, leaky ELBO or the IQL losses' sum
   double eta_seconds = -1;  // -1 while unknown
   std::string message;
 };
@@ -42,14 +42,17 @@ struct ClusterOutcome {
   std::vector<std::string> users;
   bool empty = false;
   bool validated = false;
+  bool withheld = false;     // failed the gate, so the bundle carries no policy for it
   std::string failed_check;  // "" when validated
 };
 
 struct TrainResult {
   std::string run_id;
   std::string bundle_dir;  // "" when no bundle was written
-  bool validated = false;  // every served policy passed the gate
-  std::string verdict;     // one line for people
+  // The bundle serves at least one cluster and every served policy passed the gate (a cluster
+  // that failed is withheld under deploy.failed_clusters: withhold).
+  bool validated = false;
+  std::string verdict;  // one line for people
   std::vector<ClusterOutcome> clusters;
   std::vector<std::string> user_ids;  // the assignment table: user_ids[i] -> assignment[i]
   std::vector<int> assignment;
