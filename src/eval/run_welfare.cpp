@@ -34,8 +34,13 @@ RunWelfare evaluateRunWelfare(const std::string& bundle_dir, const std::string& 
   out.run_id = m.run_id;
   out.env = m.env;
   out.k = m.k;
-  std::map<std::string, int> served_index;  // user id -> index into out.served
+  std::map<std::string, int> served_index;      // user id -> index into out.served
+  std::map<std::string, int> withheld_cluster;  // user id -> its withheld cluster
   for (const deploy::ClusterManifest& c : m.clusters) {
+    if (c.withheld) {
+      out.withheld.push_back(c.index);
+      for (const std::string& u : c.users) withheld_cluster[u] = c.index;
+    }
     if (!c.served()) continue;
     policy::Policy p = policy::Policy::load((fs::path(bundle_dir) / c.policy->file).string());
     out.phi.push_back(policyDescriptors(
@@ -47,17 +52,33 @@ RunWelfare evaluateRunWelfare(const std::string& bundle_dir, const std::string& 
   const data::GroundTruth truth = data::loadGroundTruth(truth_path);
   std::vector<Eigen::Vector3d> phis;
   for (const ExpectedDescriptors& e : out.phi) phis.push_back(e.phi);
-  std::vector<int> policy_of_user;
-  for (const std::string& u : labels.user_ids) {
+  std::vector<int> policy_of_served, served_rows;
+  for (std::size_t i = 0; i < labels.user_ids.size(); ++i) {
+    const std::string& u = labels.user_ids[i];
     const auto it = served_index.find(u);
-    if (it == served_index.end())
-      throw Error(msg("welfare: user '", u, "' of ", truth_path, " is served by no cluster of ",
-                      bundle_dir));
-    policy_of_user.push_back(it->second);
-    out.cluster_of_user.push_back(out.served[it->second]);
+    if (it != served_index.end()) {
+      policy_of_served.push_back(it->second);
+      served_rows.push_back(static_cast<int>(i));
+      out.cluster_of_user.push_back(out.served[it->second]);
+    } else if (const auto w = withheld_cluster.find(u); w != withheld_cluster.end()) {
+      out.cluster_of_user.push_back(w->second);
+    } else {
+      throw Error(
+          msg("welfare: user '", u, "' of ", truth_path, " is in no cluster of ", bundle_dir));
+    }
   }
   out.user_ids = labels.user_ids;
-  out.utilities = userUtilities(phis, policy_of_user, truth.w);
+  out.served_users = static_cast<int>(served_rows.size());
+  out.utilities = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(labels.user_ids.size()));
+  if (!served_rows.empty()) {
+    Eigen::MatrixXd served_w(static_cast<Eigen::Index>(served_rows.size()), truth.w.cols());
+    for (std::size_t j = 0; j < served_rows.size(); ++j)
+      served_w.row(static_cast<Eigen::Index>(j)) = truth.w.row(served_rows[j]);
+    const Eigen::VectorXd u = userUtilities(phis, policy_of_served, served_w);
+    for (std::size_t j = 0; j < served_rows.size(); ++j)
+      out.utilities[served_rows[j]] = u[static_cast<Eigen::Index>(j)];
+    out.served_welfare = welfare(u, config.egalitarian_fraction);
+  }
   out.welfare = welfare(out.utilities, config.egalitarian_fraction);
   return out;
 }
@@ -76,9 +97,20 @@ std::string welfareMarkdown(const RunWelfare& w, const std::string& command) {
       << w.phi[i].phi(1) << " | " << w.phi[i].phi(2) << " | " << w.phi[i].described << "/"
       << w.phi[i].slots << " |\n";
   }
-  o << "\n| utilitarian | egalitarian (worst " << w.welfare.worst_off << ") | Nash |\n|---|---|---|\n";
-  o << "| " << w.welfare.utilitarian << " | " << w.welfare.egalitarian << " | " << w.welfare.nash
-    << " |\n\n";
+  for (int c : w.withheld) {
+    int users = 0;
+    for (int cu : w.cluster_of_user) users += cu == c;
+    o << "| " << c << " (withheld: failed the gate) | " << users << " | - | - | - | - |\n";
+  }
+  o << "\n| users | utilitarian | egalitarian | Nash |\n|---|---|---|---|\n";
+  o << "| all " << w.user_ids.size() << " (worst " << w.welfare.worst_off << ")"
+    << (w.withheld.empty() ? "" : ", withheld ones at u = 0") << " | " << w.welfare.utilitarian
+    << " | " << w.welfare.egalitarian << " | " << w.welfare.nash << " |\n";
+  if (!w.withheld.empty() && w.served_users > 0)
+    o << "| the " << w.served_users << " served (worst " << w.served_welfare.worst_off << ") | "
+      << w.served_welfare.utilitarian << " | " << w.served_welfare.egalitarian << " | "
+      << w.served_welfare.nash << " |\n";
+  o << "\n";
   if (!command.empty()) o << "Made by `" << command << "`.\n";
   return o.str();
 }

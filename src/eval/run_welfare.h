@@ -16,12 +16,16 @@ namespace prec::eval {
 struct RunWelfare {
   std::string run_id, env;
   int k = 0;
-  std::vector<int> served;                 // cluster indices with a policy
-  std::vector<ExpectedDescriptors> phi;    // per served cluster, in `served` order
-  std::vector<std::string> user_ids;       // the truth file's users, in its order
-  std::vector<int> cluster_of_user;        // per user
-  Eigen::VectorXd utilities;               // per user
-  Welfare welfare;
+  std::vector<int> served;               // cluster indices with a policy
+  std::vector<ExpectedDescriptors> phi;  // per served cluster, in `served` order
+  std::vector<std::string> user_ids;     // the truth file's users, in its order
+  std::vector<int> withheld;             // cluster indices withheld (failed the gate)
+  std::vector<int> cluster_of_user;      // per user
+  // Per user; a user of a withheld cluster gets no policy, so u = 0.
+  Eigen::VectorXd utilities;
+  Welfare welfare;         // over every user
+  Welfare served_welfare;  // over the users a policy serves (== welfare when none is withheld)
+  int served_users = 0;
 };
 
 // `bundle_dir` holds the run's bundle (manifest.json names each cluster's users and policy
