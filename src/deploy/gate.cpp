@@ -286,7 +286,8 @@ std::string validationReport(const GateConfig& config, const GateResult& result,
   md << "# Validation report\n\n";
   md << "- env: " << result.env << "\n";
   md << "- verdict: **" << (result.passed ? "PASS" : "FAIL")
-     << "** (every cluster that serves users must pass every check)\n";
+     << "** (every cluster that serves users must pass every check; with deploy.failed_clusters: "
+        "withhold, a cluster that fails is left out of the bundle and its users are not served)\n";
   const std::vector<int> empty = result.emptyClusters();
   if (!empty.empty()) {
     md << "- empty clusters (no users after EM):";
