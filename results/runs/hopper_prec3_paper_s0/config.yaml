@@ -47,6 +47,11 @@ iql:
   reward_scaling: return_range
   log_std_min: -5.0
   log_std_max: 2.0
+snapshot_selection:
+  every: 0
+  episodes: 20
+  seed: 1000
+  max_steps: 1000
 data:
   users: 30
   labels_per_user: 50
@@ -71,3 +76,4 @@ deploy:
   signing_key: results/demo/keys/prec_signing.key
   public_keys: [results/demo/keys/prec_signing.pub]
   empty_clusters: drop
+  failed_clusters: include
