@@ -198,6 +198,26 @@ TEST_F(PipelineTrain, AClusterThatFailsTheGateIsWithheldFromTheBundle) {
   }
 }
 
+TEST_F(PipelineTrain, AResumedRunKeepsTheConfigItStartedWith) {
+  // The run's config file changes after it started; the resume trains with the snapshot in the
+  // run directory, so it does not train the 40-step candidates the new file asks for.
+  const fs::path config = root_ / "run_config.yaml";
+  auto write = [&](const std::string& iql) {
+    std::ofstream(config) << "base: " << kConfig << "\niql: " << iql << "\n";
+  };
+  write("{steps: 20, hidden: [16]}");
+  TrainRequest r = request("kept");
+  r.config_path = config.string();
+  const TrainResult first = train(r);
+  write("{steps: 40, hidden: [32]}");
+  r.resume = true;
+  const TrainResult second = train(r);
+  EXPECT_EQ(second.assignment, first.assignment);
+  const RunDir dir(r.run_dir);
+  EXPECT_TRUE(fs::exists(dir.snapshot(0, 20)));
+  EXPECT_FALSE(fs::exists(dir.snapshot(0, 40))) << "the resume read the changed config file";
+}
+
 TEST_F(PipelineTrain, KilledMidIqlResumesToBitIdenticalPolicies) {
   // Checkpoints every 50 of 400 steps, so the kill lands between two of them.
   const std::string kSteps =

@@ -45,7 +45,12 @@ constexpr long kCancelSlice = 100, kReportEvery = 100;
 // Transitions per encoder/heads pass when relabelling.
 constexpr nn::Index kRelabelChunk = 4096;
 
+// The run's config: the snapshot in its directory once it has one (a resumed run trains with
+// the settings it started with, whatever config_path holds now), else config_path with the
+// request's overrides.
 Config effectiveConfig(const TrainRequest& r) {
+  const RunDir dir(r.run_dir);
+  if (r.resume && fs::exists(dir.config())) return Config::load(dir.config().string());
   Config c = Config::load(r.config_path);
   if (!r.config_yaml.empty()) c.overlay(Config::parse(r.config_yaml, "config_yaml"));
   return c;
