@@ -1,10 +1,8 @@
 #include "pipeline/deploy_stages.h"
 
 #include <algorithm>
-#include <atomic>
 #include <filesystem>
 #include <mutex>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +11,7 @@
 #include "deploy/sha256.h"
 #include "policy/policy.h"
 #include "util/error.h"
+#include "world/rollout_workers.h"
 
 namespace prec::pipeline {
 
@@ -64,6 +63,10 @@ nlohmann::ordered_json scoreJson(const SnapshotScore& s) {
 
 }  // namespace
 
+bool isWithheld(const deploy::ClusterGateResult& g, deploy::FailedClusters mode) {
+  return mode == deploy::FailedClusters::kWithhold && !g.empty && !g.validation.passed;
+}
+
 std::vector<int> servedClusters(const std::vector<int>& z, int k, deploy::EmptyClusters mode) {
   std::vector<int> served;
   for (int c = 0; c < k; ++c)
@@ -76,32 +79,26 @@ void selectStage(Run& run, learning::Encoder& encoder, learning::RewardHeads& he
   const auto t0 = std::chrono::steady_clock::now();
   const SnapshotSelectionConfig& config = run.cfg.snapshot_selection;
   const std::vector<long> steps = candidateSteps(run.cfg.iql.steps, config.every);
+  world::RolloutWorkers workers(kSelectionThreads);
   for (std::size_t i = 0; i < served.size(); ++i) {
     const int c = served[i];
     if (fs::exists(run.dir.policy(c))) continue;  // chosen before a resume
     checkCancel(run.cancel, msg("snapshot selection of cluster ", c));
     const deploy::ClusterRewardFn reward = clusterReward(encoder, heads, c);
-    // Rollouts on kSelectionThreads threads (each candidate its own policy and env); the
-    // rewards after, on this thread, since the encoder and heads reuse their workspaces.
+    // Rollouts on the workers (each candidate its own policy and env); the rewards after, on
+    // this thread, since the encoder and heads reuse their workspaces.
     std::vector<std::vector<world::RolloutEpisode>> episodes(steps.size());
-    std::atomic<std::size_t> next{0};
     std::exception_ptr failure;
     std::mutex failure_mutex;
-    auto roll = [&] {
-      for (std::size_t j; (j = next++) < steps.size();) {
-        try {
-          policy::Policy candidate = policy::Policy::load(run.dir.snapshot(c, steps[j]).string());
-          episodes[j] = selectionEpisodes(run.request.env, candidate, config);
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(failure_mutex);
-          if (!failure) failure = std::current_exception();
-        }
+    workers.run(static_cast<int>(steps.size()), [&](int j, int) {
+      try {
+        policy::Policy candidate = policy::Policy::load(run.dir.snapshot(c, steps[j]).string());
+        episodes[j] = selectionEpisodes(run.request.env, candidate, config);
+      } catch (...) {  // a worker thread must not throw: rethrown below
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
       }
-    };
-    std::vector<std::thread> threads;
-    for (int t = 1; t < kSelectionThreads; ++t) threads.emplace_back(roll);
-    roll();
-    for (std::thread& t : threads) t.join();
+    });
     if (failure) std::rethrow_exception(failure);
     std::vector<SnapshotScore> scores;
     for (std::size_t j = 0; j < steps.size(); ++j)
@@ -187,8 +184,7 @@ std::string bundleStage(Run& run, const deploy::GateResult& gate, const std::vec
     c.users = g.users;
     c.empty = g.empty;
     c.validation = g.validation;
-    c.withheld = !g.empty && !g.validation.passed &&
-                 run.cfg.deploy.failed_clusters == deploy::FailedClusters::kWithhold;
+    c.withheld = isWithheld(g, run.cfg.deploy.failed_clusters);
     if (std::find(served.begin(), served.end(), g.index) != served.end()) {
       // A withheld cluster keeps its head, so the server can still tell its users apart.
       c.head = deploy::BundleFileRef{headName(g.index), ""};

@@ -21,6 +21,10 @@ namespace prec::pipeline {
 // deployer keeps them (deploy.empty_clusters: keep).
 std::vector<int> servedClusters(const std::vector<int>& z, int k, deploy::EmptyClusters mode);
 
+// A cluster with users whose policy failed the gate, under deploy.failed_clusters: withhold:
+// the bundle carries its head but no policy.
+bool isWithheld(const deploy::ClusterGateResult& g, deploy::FailedClusters mode);
+
 // Scores every candidate snapshot of each served cluster on the selection episodes, writes the
 // scores (run.dir.selection(c)) and copies the chosen one to run.dir.policy(c).
 void selectStage(Run& run, learning::Encoder& encoder, learning::RewardHeads& heads,

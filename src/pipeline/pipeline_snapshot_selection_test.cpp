@@ -38,11 +38,13 @@ TEST(SnapshotSelection, CountsTheEpisodesThatEndEarly) {
   const StepRewardFn height = [](const Eigen::MatrixXf& states, const Eigen::MatrixXf&) {
     return Eigen::VectorXf(states.row(0).transpose());
   };
-  const SnapshotScore falls = scoreSnapshot("hopper", zero, 300, selection(4, 1000), height);
+  const SnapshotScore falls =
+      scoreEpisodes(300, selectionEpisodes("hopper", zero, selection(4, 1000)), height);
   EXPECT_EQ(falls.step, 300);
   EXPECT_EQ(falls.episodes, 4);
   EXPECT_EQ(falls.ended_early, 4);
-  const SnapshotScore short_budget = scoreSnapshot("hopper", zero, 300, selection(4, 3), height);
+  const SnapshotScore short_budget =
+      scoreEpisodes(300, selectionEpisodes("hopper", zero, selection(4, 3)), height);
   EXPECT_EQ(short_budget.ended_early, 0);
   // The Hopper resets at height 1.25 (+-0.005) and starts to sink.
   EXPECT_NEAR(short_budget.reward_per_step, 1.25, 0.02);

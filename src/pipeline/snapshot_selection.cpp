@@ -49,11 +49,6 @@ SnapshotScore scoreEpisodes(long step, const std::vector<world::RolloutEpisode>&
   return s;
 }
 
-SnapshotScore scoreSnapshot(const std::string& env, policy::Policy& policy, long step,
-                            const SnapshotSelectionConfig& config, const StepRewardFn& reward) {
-  return scoreEpisodes(step, selectionEpisodes(env, policy, config), reward);
-}
-
 std::size_t chooseSnapshot(const std::vector<SnapshotScore>& candidates, double max_early_rate) {
   if (candidates.empty()) throw Error("snapshot selection: no candidates");
   auto safe = [&](const SnapshotScore& s) {

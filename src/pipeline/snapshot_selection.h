@@ -48,9 +48,6 @@ std::vector<world::RolloutEpisode> selectionEpisodes(const std::string& env, pol
 // A candidate's score from its selection episodes, its steps scored with `reward`.
 SnapshotScore scoreEpisodes(long step, const std::vector<world::RolloutEpisode>& episodes,
                             const StepRewardFn& reward);
-// Both: rolls `policy` out on the selection episodes of `env` and scores them.
-SnapshotScore scoreSnapshot(const std::string& env, policy::Policy& policy, long step,
-                            const SnapshotSelectionConfig& config, const StepRewardFn& reward);
 // The index of the chosen candidate: among those whose share of early ends is at most
 // max_early_rate, the highest reward per step; with none, the fewest early ends. The later
 // step wins a tie. Throws prec::Error on an empty list.

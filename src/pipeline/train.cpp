@@ -391,7 +391,7 @@ TrainResult train(const TrainRequest& r,
     o.users = g.users;
     o.empty = g.empty;
     o.validated = g.validation.passed;
-    o.withheld = withhold && !g.empty && !o.validated;
+    o.withheld = isWithheld(g, run.cfg.deploy.failed_clusters);
     if (const deploy::ValidationCheck* f = g.firstFailed())
       o.failed_check = f->name + ": " + f->detail;
     else if (!o.validated)
