@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <ctime>
 #include <filesystem>
 #include <mutex>
@@ -13,6 +14,7 @@
 
 #include "data/label_io.h"
 #include "data/pool.h"
+#include "deploy/gate.h"
 #include "deploy/sha256.h"
 #include "eval/welfare.h"
 #include "learning/labelled_inputs.h"
@@ -21,6 +23,7 @@
 #include "learning/spr.h"
 #include "nn/rng.h"
 #include "pipeline/run_dir.h"
+#include "pipeline/snapshot_selection.h"
 #include "policy/iql.h"
 #include "policy/policy.h"
 #include "policy/relabel.h"
@@ -63,6 +66,12 @@ struct JobDir {
     return root / "iql" / ("reward_" + std::to_string(r) + ".ckpt");
   }
   fs::path policy(int r) const { return root / "iql" / ("policy_" + std::to_string(r) + ".bin"); }
+  fs::path candidate(int r, long step) const {
+    return root / "iql" / ("candidate_" + std::to_string(r) + "_" + std::to_string(step) + ".bin");
+  }
+  fs::path selection(int r) const {
+    return root / "iql" / ("selection_" + std::to_string(r) + ".json");
+  }
   fs::path phi(int r) const { return root / "welfare" / ("phi_" + std::to_string(r) + ".json"); }
   fs::path ledger() const { return root / "ledger.json"; }
   fs::path result() const { return root / "result.json"; }
@@ -283,12 +292,53 @@ FitOutcome fitStage(JobRun& run, learning::Encoder& encoder) {
   return out;
 }
 
-// One IQL policy per trained reward, resumed from its step checkpoint.
+// Which candidate serves reward r, by the pipeline's snapshot selection (docs/iql.md) on the
+// sim's falls alone: a reward model is not kept past the fit, so its learned reward cannot
+// score the rollouts as `prec train` does, and every candidate scores 0 per step. The rule then
+// keeps the latest candidate that fell no more often than the gate allows, or the one that fell
+// least. Writes selection_<r>.json and returns the chosen candidate's step.
+long selectCandidate(JobRun& run, int r, const std::vector<long>& steps,
+                     const pipeline::SnapshotSelectionConfig& sel, double max_early_rate) {
+  const double t0 = threadCpuSeconds();
+  const pipeline::StepRewardFn no_reward = [](const Eigen::MatrixXf&, const Eigen::MatrixXf& a) {
+    return Eigen::VectorXf::Zero(a.cols());
+  };
+  std::vector<pipeline::SnapshotScore> scores;
+  double sim_steps = 0;
+  for (long step : steps) {
+    checkCancel(run.cancel, msg("snapshot selection of reward ", r));
+    policy::Policy candidate = policy::Policy::load(run.dir.candidate(r, step).string());
+    const auto episodes = pipeline::selectionEpisodes(run.in.job.env, candidate, sel);
+    for (const world::RolloutEpisode& e : episodes) sim_steps += double(e.length());
+    scores.push_back(pipeline::scoreEpisodes(step, episodes, no_reward));
+  }
+  const pipeline::SnapshotScore& chosen = scores[pipeline::chooseSnapshot(scores, max_early_rate)];
+  json j{{"chosen_step", chosen.step},
+         {"max_early_rate", max_early_rate},
+         {"candidates", json::array()}};
+  for (const pipeline::SnapshotScore& c : scores)
+    j["candidates"].push_back(
+        {{"step", c.step}, {"ended_early", c.ended_early}, {"episodes", c.episodes}});
+  writeTextAtomically(run.dir.selection(r), j.dump(1) + "\n");
+  run.ledger.add("select", secondsSince(t0), "selection_sim_steps", sim_steps);
+  return chosen.step;
+}
+
+// One IQL policy per trained reward, resumed from its step checkpoint. With snapshot_selection
+// on, the trainer's policy is kept at each candidate step, the final checkpoint is written
+// before the candidates are scored (a resume re-scores them without retraining), and the chosen
+// candidate becomes the reward's policy.
 void iqlStage(JobRun& run, const FitOutcome& fit) {
   const policy::IqlConfig base = policy::iqlConfigFrom(run.config.section("iql"));
   base.validate();
+  const pipeline::SnapshotSelectionConfig sel =
+      pipeline::snapshotSelectionConfigFrom(run.config.section("snapshot_selection"));
+  const double max_early_rate =
+      deploy::gateConfigFrom(run.config.section("gate")).max_termination_rate;
   const long steps = base.steps;
   const long every = base.checkpoint_every > 0 ? base.checkpoint_every : steps;
+  const std::vector<long> candidates =
+      sel.enabled() ? pipeline::candidateSteps(steps, sel.every) : std::vector<long>{};
   const double total = double(steps) * double(fit.trained.size());
   double done = 0;
   for (int r : fit.trained) {
@@ -318,20 +368,40 @@ void iqlStage(JobRun& run, const FitOutcome& fit) {
                       [&](const std::string& tmp) { trainer.saveCheckpoint(tmp); });
       account();
     };
+    auto next_candidate = [&](long after) {
+      for (long c : candidates)
+        if (c > after) return c;
+      return steps;
+    };
     while (trainer.stepsDone() < steps) {
       if (run.cancel && run.cancel->load()) {
         save();
         checkCancel(run.cancel, msg("iql of reward ", r));
       }
-      const long to_boundary = every - trainer.stepsDone() % every;
-      trainer.runSteps(std::min({kCancelSlice, to_boundary, steps - trainer.stepsDone()}));
+      const long done_steps = trainer.stepsDone();
+      const long to_boundary =
+          std::min(every - done_steps % every, next_candidate(done_steps) - done_steps);
+      trainer.runSteps(std::min({kCancelSlice, to_boundary, steps - done_steps}));
       const long step = trainer.stepsDone();
       run.progress.report("iql", (done + double(step)) / total,
                           msg("reward ", r, " step ", step, "/", steps));
+      if (std::find(candidates.begin(), candidates.end(), step) != candidates.end())
+        writeAtomically(run.dir.candidate(r, step),
+                        [&](const std::string& tmp) { trainer.policy().save(tmp); });
       if (step % every == 0 && step < steps) save();
     }
-    writeAtomically(run.dir.policy(r), [&](const std::string& tmp) { trainer.policy().save(tmp); });
-    account();
+    if (candidates.empty()) {
+      writeAtomically(run.dir.policy(r),
+                      [&](const std::string& tmp) { trainer.policy().save(tmp); });
+      account();
+    } else {
+      save();  // the final step: a resume goes straight to the scoring
+      const long chosen = selectCandidate(run, r, candidates, sel, max_early_rate);
+      writeAtomically(run.dir.policy(r), [&](const std::string& tmp) {
+        fs::copy_file(run.dir.candidate(r, chosen), tmp, fs::copy_options::overwrite_existing);
+      });
+      for (long c : candidates) fs::remove(run.dir.candidate(r, c));
+    }
     fs::remove(run.dir.iqlCheckpoint(r));  // the policy supersedes it
     done += double(steps);
   }

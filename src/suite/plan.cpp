@@ -10,6 +10,7 @@
 #include "eval/welfare.h"
 #include "learning/reward_models/reward_model.h"
 #include "learning/spr.h"
+#include "pipeline/snapshot_selection.h"
 #include "policy/iql.h"
 #include "users/scripted_users.h"
 #include "util/config.h"
@@ -120,6 +121,12 @@ SuitePlan planSuite(const std::string& suite_path, const std::string& out_dir) {
           const policy::IqlConfig iql = policy::iqlConfigFrom(config.section("iql"));
           iql.validate();
           const eval::EvalConfig ec = eval::evalConfigFrom(config.section("eval"));
+          const pipeline::SnapshotSelectionConfig sel =
+              pipeline::snapshotSelectionConfigFrom(config.section("snapshot_selection"));
+          const double selection_rollouts =
+              sel.enabled()
+                  ? double(pipeline::candidateSteps(steps, sel.every).size()) * sel.episodes
+                  : 0.0;
           const users::DataConfig data = users::dataConfigFrom(config.section("data"));
           const auto fit_cost = plan.costs.fit_per_label_epoch.find(methodBase(method));
           if (fit_cost == plan.costs.fit_per_label_epoch.end())
@@ -153,7 +160,10 @@ SuitePlan planSuite(const std::string& suite_path, const std::string& out_dir) {
                 j.estimate["fit"] =
                     labels * fitEpochs(method, rmc) * fit_cost->second +
                     rewards * pool.transitions / 1000 * c.relabel_per_1k_transitions;
-                j.estimate["iql"] = rewards * double(steps) * c.iql_per_step;
+                // Snapshot selection's rollouts count as IQL; an upper bound like the welfare's.
+                j.estimate["iql"] = rewards * (double(steps) * c.iql_per_step +
+                                               selection_rollouts * pool.max_steps / 1000.0 *
+                                                   c.rollout_per_1k_steps);
                 // An upper bound: every episode runs the env's whole step budget.
                 j.estimate["welfare"] = rewards * ec.rollout_episodes * pool.max_steps / 1000.0 *
                                         c.rollout_per_1k_steps;

@@ -12,6 +12,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <yaml-cpp/yaml.h>
+
 #include "nn/blas.h"
 #include "suite/executor.h"
 #include "suite/plan.h"
@@ -49,11 +51,12 @@ class Suite : public ::testing::Test {
 
   // A suite file in the test's folder: tiny.yaml's settings with `grid` (YAML keys of the
   // suite: section) replacing its methods, seeds, noise, budgets and steps.
-  fs::path writeSuite(const std::string& name, const std::string& grid) const {
+  fs::path writeSuite(const std::string& name, const std::string& grid,
+                      const std::string& overrides = "{eval: {rollout_episodes: 2}}") const {
     const fs::path path = root_ / (name + ".yaml");
     std::ofstream(path) << "suite:\n"
                         << "  config: " << (kRoot / "config/ci.yaml").string() << "\n"
-                        << "  overrides: {eval: {rollout_episodes: 2}}\n"
+                        << "  overrides: " << overrides << "\n"
                         << "  descriptors: " << (kRoot / "config/descriptors.yaml").string()
                         << "\n  users: " << (kRoot / "config/users.yaml").string() << "\n"
                         << "  pools: " << (kRoot / "test/fixtures").string()
@@ -159,6 +162,46 @@ TEST_F(Suite, ACancelledJobResumesToTheUninterruptedResult) {
   for (const char* f : {"result.json", "fit/fit.json", "fit/rewards_0.bin"})
     fs::remove(fs::path(job.paths.job_dir) / f);
   expectSameResult(runJob(job.inputs, job.paths), reference);
+}
+
+TEST_F(Suite, SnapshotSelectionServesTheLatestCandidateThatFellLeast) {
+  // Candidates every 5 of 20 steps; a gate that allows no fall, so the falls decide.
+  const fs::path suite =
+      writeSuite("select", oneJob("Pooled"),
+                 "{eval: {rollout_episodes: 2}, gate: {max_termination_rate: 0.0},"
+                 " snapshot_selection: {every: 5, episodes: 3, max_steps: 60}}");
+  const PlannedJob j = planSuite(suite.string(), root_ / "out").jobs[0];
+  const JobResult r = runJob(j.inputs, j.paths);
+  const fs::path iql = fs::path(j.paths.job_dir) / "iql";
+  std::ifstream in(iql / "selection_0.json");
+  ASSERT_TRUE(in) << "no selection_0.json";
+  std::stringstream text;
+  text << in.rdbuf();
+  const YAML::Node sel = YAML::Load(text.str());  // JSON is YAML
+  ASSERT_EQ(sel["candidates"].size(), 4u);
+  long expected = -1;
+  int fewest = 1 << 30;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const YAML::Node c = sel["candidates"][i];
+    EXPECT_EQ(c["step"].as<long>(), 5 * long(i + 1));
+    EXPECT_EQ(c["episodes"].as<int>(), 3);
+    const int fell = c["ended_early"].as<int>();
+    if (fell <= fewest) {  // the later step among equals
+      fewest = fell;
+      expected = c["step"].as<long>();
+    }
+  }
+  EXPECT_EQ(sel["chosen_step"].as<long>(), expected);
+  for (long step : {5, 10, 15, 20})
+    EXPECT_FALSE(fs::exists(iql / ("candidate_0_" + std::to_string(step) + ".bin")));
+  EXPECT_FALSE(fs::exists(iql / "reward_0.ckpt"));
+  EXPECT_GT(r.work.at("selection_sim_steps"), 0.0);
+  // Redone from a removed policy, the choice and the policy are the same.
+  const std::string policy = bytes(iql / "policy_0.bin");
+  for (const char* f : {"result.json", "iql/policy_0.bin", "welfare/phi_0.json"})
+    fs::remove(fs::path(j.paths.job_dir) / f);
+  expectSameResult(runJob(j.inputs, j.paths), r);
+  EXPECT_EQ(bytes(iql / "policy_0.bin"), policy);
 }
 
 TEST_F(Suite, AFinishedJobIsSkippedAndTheReportNamesTheMissingCells) {
