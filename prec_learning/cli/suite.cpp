@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "command.h"
+#include "data/pool.h"
 #include "suite/executor.h"
 #include "suite/plan.h"
 #include "suite/report.h"
@@ -31,8 +32,10 @@ const char* kUsage =
     "          one BLAS thread each; Ctrl-C stops them at a checkpoint, run again to resume\n"
     "  status  what has finished, without running anything, and the per-stage costs measured\n"
     "          on the finished jobs (a stage_costs: section)\n"
-    "  report  the welfare table, methods x metrics, mean and spread over seeds, and the\n"
-    "          missing cells (default --md DIR/report.md)\n";
+    "  report  the welfare tables (methods x metrics, mean and spread over seeds, best and\n"
+    "          Wilcoxon ties in bold), the ablation tables, the missing cells (default --md\n"
+    "          DIR/report.md) and report.json beside it for scripts/plot_welfare.py; finds\n"
+    "          results made by earlier builds of the same job\n";
 
 std::atomic<bool> g_cancel{false};
 
@@ -79,9 +82,10 @@ int runSuite(const std::vector<std::string>& args) {
     return 0;
   }
   if (verb == "status") {
-    std::printf("%s (%s): %d of %d jobs finished\n\n%s\n", suite_path.c_str(), out.c_str(),
-                plan.finishedCount(), total, suite::statusText(plan).c_str());
-    const std::vector<suite::JobResult> done = suite::finishedResults(plan);
+    const std::vector<suite::JobOutcome> outcomes = suite::jobOutcomes(plan);
+    const std::vector<suite::JobResult> done = suite::finishedResults(outcomes);
+    std::printf("%s (%s): %zu of %d jobs finished\n\n%s\n", suite_path.c_str(), out.c_str(),
+                done.size(), total, suite::statusText(outcomes, data::codeVersion()).c_str());
     if (!done.empty())
       std::printf("per-stage costs measured on the %zu finished jobs (CPU s, one BLAS thread):\n%s",
                   done.size(),
@@ -89,13 +93,24 @@ int runSuite(const std::vector<std::string>& args) {
     return 0;
   }
   if (verb == "report") {
+    // report.json sits beside the Markdown (FILE.md -> FILE.json), so --md elsewhere writes
+    // nothing into the suite's directory.
+    const std::string json_path = fs::path(md).replace_extension(".json").string();
+    if (json_path == md) throw Error(msg("--md: ", md, " ends in .json, report.json's name"));
+    const std::string command = "prec suite report " + suite_path + " --out " + out;
+    const std::vector<suite::JobOutcome> outcomes = suite::jobOutcomes(plan);
     const std::string text =
-        suite::welfareReportMarkdown(plan, "prec suite report " + suite_path + " --out " + out);
+        suite::welfareReportMarkdown(outcomes, plan.config.methods, data::codeVersion(), command);
     fs::create_directories(fs::path(md).parent_path().empty() ? fs::path(".")
                                                               : fs::path(md).parent_path());
     std::ofstream(md) << text;
+    std::ofstream(json_path) << suite::welfareReportJson(outcomes, plan.config.methods,
+                                                         data::codeVersion(), command)
+                                    .dump(1)
+                             << "\n";
     std::fputs(text.c_str(), stdout);
-    std::printf("written to %s\n", md.c_str());
+    std::printf("written to %s and %s\nfigures: /usr/bin/python3 scripts/plot_welfare.py %s\n",
+                md.c_str(), json_path.c_str(), json_path.c_str());
     return 0;
   }
   const int workers = workers_flag > 0 ? static_cast<int>(workers_flag) : plan.config.workers;

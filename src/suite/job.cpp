@@ -467,6 +467,7 @@ JobResult resultOf(JobRun& run, const FitOutcome& fit, const std::map<int, Polic
   JobResult out;
   out.id = jobId(run.in);
   out.job = run.in.job;
+  out.code_version = run.in.code_version;
   out.num_rewards = fit.num_rewards;
   out.reward_of_user = fit.reward_of_user;
   out.trained_rewards = fit.trained;
@@ -543,6 +544,7 @@ json jobResultJson(const JobResult& r) {
   for (const auto& [k, v] : r.phi) phi[std::to_string(k)] = v;
   return {{"id", r.id},
           {"job", jobJson(r.job)},
+          {"code_version", r.code_version},
           {"num_rewards", r.num_rewards},
           {"reward_of_user", r.reward_of_user},
           {"trained_rewards", r.trained_rewards},
@@ -564,6 +566,7 @@ JobResult readJobResult(const std::string& path) {
     JobResult r;
     r.id = j.at("id").get<std::string>();
     r.job = jobFrom(j.at("job"));
+    r.code_version = j.value("code_version", "");  // absent in older result files
     r.num_rewards = j.at("num_rewards").get<int>();
     r.reward_of_user = j.at("reward_of_user").get<std::vector<int>>();
     r.trained_rewards = j.at("trained_rewards").get<std::vector<int>>();

@@ -58,6 +58,7 @@ std::string sprCacheKey(const JobInputs& in);
 struct JobResult {
   std::string id;
   WelfareJob job;
+  std::string code_version;  // of the build that ran it ("" in results written before it was kept)
   int num_rewards = 0;
   std::vector<int> reward_of_user;         // per user of the label file
   std::vector<int> trained_rewards;        // rewards serving at least one user (one policy each)
