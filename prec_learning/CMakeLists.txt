@@ -24,4 +24,18 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(prec_cli_flags_test PRIVATE PREC_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}"
                              PREC_CLI="$<TARGET_FILE:prec>")
   prec_set_flags(prec_cli_flags_test)
+
+  # The SLURM executor of `prec suite run` on a single-node cluster: the test binary runs
+  # under scripts/slurm-test-cluster, which starts munged, slurmctld and slurmd around it
+  # (bounded in time) and stops them afterwards.
+  catkin_add_executable_with_gtest(suite_slurm_test test/suite_slurm_test.cpp EXCLUDE_FROM_ALL)
+  target_link_libraries(suite_slurm_test prec_core gtest_main)
+  add_dependencies(suite_slurm_test prec)
+  add_dependencies(tests suite_slurm_test)
+  target_compile_definitions(suite_slurm_test PRIVATE PREC_CLI="$<TARGET_FILE:prec>"
+                             PREC_TEST_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/..")
+  prec_set_flags(suite_slurm_test)
+  catkin_run_tests_target("gtest" suite_slurm_test "gtest-suite_slurm_test.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/../scripts/slurm-test-cluster -- $<TARGET_FILE:suite_slurm_test> --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/gtest-suite_slurm_test.xml"
+    DEPENDENCIES suite_slurm_test)
 endif()

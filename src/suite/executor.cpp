@@ -31,6 +31,30 @@ std::string jobError(const std::string& job_dir) {
   return fs::exists(errorFile(job_dir)) ? pipeline::readText(errorFile(job_dir)) : "";
 }
 
+JobRunStatus runPlannedJob(const PlannedJob& job,
+                           const std::function<void(const JobProgress&)>& on_progress,
+                           const std::atomic<bool>* cancel) {
+  JobRunStatus status;
+  try {
+    fs::remove(errorFile(job.paths.job_dir));
+    runJob(job.inputs, job.paths, job.estimate, on_progress, cancel);
+  } catch (const Cancelled&) {
+    status.kind = JobRunStatus::Kind::cancelled;
+  } catch (const std::exception& e) {
+    status.kind = JobRunStatus::Kind::failed;
+    status.error = e.what();
+    try {
+      pipeline::writeTextAtomically(errorFile(job.paths.job_dir), status.error + "\n");
+    } catch (const std::exception&) {
+    }
+  }
+  return status;
+}
+
+std::string failedJobLine(const PlannedJob& job, const std::string& error) {
+  return msg("job ", job.id, " (", describeJob(job.inputs.job), "): ", error);
+}
+
 SuiteRunSummary runSuiteLocally(const SuitePlan& plan, int workers,
                                 const std::function<void(const SuiteProgress&)>& on_progress,
                                 const std::atomic<bool>* cancel) {
@@ -60,35 +84,21 @@ SuiteRunSummary runSuiteLocally(const SuitePlan& plan, int workers,
         queue.pop_back();
         running[slot] = {job, JobProgress{}};
       }
-      std::string error;
-      bool cancelled = false;
-      try {
-        fs::remove(errorFile(job->paths.job_dir));
-        runJob(
-            job->inputs, job->paths, job->estimate,
-            [&](const JobProgress& p) {
-              std::lock_guard<std::mutex> lock(mutex);
-              running[slot].second = p;
-            },
-            cancel);
-      } catch (const Cancelled&) {
-        cancelled = true;
-      } catch (const std::exception& e) {
-        error = e.what();
-        try {
-          pipeline::writeTextAtomically(errorFile(job->paths.job_dir), error + "\n");
-        } catch (const std::exception&) {
-        }
-      }
+      const JobRunStatus status = runPlannedJob(
+          *job,
+          [&](const JobProgress& p) {
+            std::lock_guard<std::mutex> lock(mutex);
+            running[slot].second = p;
+          },
+          cancel);
       std::lock_guard<std::mutex> lock(mutex);
       running[slot] = {nullptr, JobProgress{}};
-      if (cancelled) {
+      if (status.kind == JobRunStatus::Kind::cancelled) {
         ++summary.cancelled;
-      } else if (!error.empty()) {
+      } else if (status.kind == JobRunStatus::Kind::failed) {
         ++summary.failed;
         ++progress.failed;
-        summary.errors.push_back(
-            msg("job ", job->id, " (", describeJob(job->inputs.job), "): ", error));
+        summary.errors.push_back(failedJobLine(*job, status.error));
       } else {
         ++summary.finished;
         ++progress.finished;

@@ -29,6 +29,24 @@ struct SuiteRunSummary {
   std::vector<std::string> errors;  // "job <id> (<method> ...): <what>"
 };
 
+// How one run of a planned job ended; `error` is what error.txt holds when it failed.
+struct JobRunStatus {
+  enum class Kind { finished, failed, cancelled };
+  Kind kind = Kind::finished;
+  std::string error;
+};
+
+// Runs (or resumes) one planned job in the calling thread: clears the error.txt a previous
+// run left, runs the job, and on failure writes error.txt in its directory. Never throws for
+// a failing job; a cancel (prec::Cancelled) is returned as `cancelled`. Both executors run
+// their jobs through this.
+JobRunStatus runPlannedJob(const PlannedJob& job,
+                           const std::function<void(const JobProgress&)>& on_progress = {},
+                           const std::atomic<bool>* cancel = nullptr);
+
+// The summary line of a failed job: "job <id> (<describeJob>): <error>".
+std::string failedJobLine(const PlannedJob& job, const std::string& error);
+
 // A one-line description of a job's parameters: "PREC(3) hopper three_groups seed 0 noise 0
 // labels 50 steps 100000".
 std::string describeJob(const WelfareJob& job);
