@@ -17,6 +17,8 @@ namespace {
 // Segments per forward/backward pass of the aggregated M-step: 12,800 columns at T = 50, the
 // size of a 256-label minibatch of the per-label path, so the workspaces stay that size.
 constexpr int kSegmentsPerPass = 256;
+// Seed stream of the optional encoder's initialisation and dropout (the heads take 0..K-1).
+constexpr std::uint64_t kEncoderInitStream = 0x656e636f646572;  // "encoder"
 }  // namespace
 
 RewardHeadConfig rewardHeadConfigFrom(const ConfigSection& section) {
@@ -46,19 +48,49 @@ RewardHeadsT<S>::RewardHeadsT(const RewardHeadConfig& config, int feature_dim, i
                               std::uint64_t seed)
     : config_(config) {
   if (clusters < 1) throw Error(msg("reward heads: clusters ", clusters, " is not >= 1"));
-  nn::MlpConfig mlp;
-  mlp.sizes.push_back(feature_dim);
-  for (int h : config.hidden) mlp.sizes.push_back(h);
-  mlp.sizes.push_back(1);
-  mlp.dropout = config.dropout;
   nn::AdamWConfig adam;
   adam.lr = config.lr;
   adam.weightDecay = config.weight_decay;
+  if (hasEncoder()) {
+    nn::MlpConfig shape;
+    shape.sizes.push_back(feature_dim);
+    for (int h : config.encoder.hidden) shape.sizes.push_back(h);
+    shape.sizes.push_back(config.encoder.latent);
+    shape.dropout = config.encoder.dropout;
+    encoder_ = nn::MlpT<S>(shape, nn::deriveSeed(seed, kEncoderInitStream));
+    encoder_optimizer_ = nn::AdamWT<S>(adam, encoder_.numParams());
+  }
+  nn::MlpConfig mlp;
+  mlp.sizes.push_back(hasEncoder() ? config.encoder.latent : feature_dim);
+  for (int h : config.hidden) mlp.sizes.push_back(h);
+  mlp.sizes.push_back(1);
+  mlp.dropout = config.dropout;
   for (int k = 0; k < clusters; ++k) {
     heads_.emplace_back(mlp, config.ensemble, nn::deriveSeed(seed, k));
     for (int e = 0; e < config.ensemble; ++e)
       optimizers_.emplace_back(adam, heads_.back().member(e).numParams());
   }
+}
+
+template <typename S>
+int RewardHeadsT<S>::inputDim() const {
+  if (hasEncoder()) return encoder_.inputDim();
+  return heads_.empty() ? 0 : heads_.front().config().sizes.front();
+}
+
+template <typename S>
+nn::ConstRefT<S> RewardHeadsT<S>::headInput(const nn::ConstRefT<S>& x, bool training) {
+  return hasEncoder() ? encoder_.forwardNoCopy(x, training) : x;
+}
+
+template <typename S>
+void RewardHeadsT<S>::addEncodedGradient(const nn::ConstRefT<S>& dx, bool first) {
+  // The encoder's loss is the member mean per cluster, summed over clusters.
+  const S scale = S(1) / S(config_.ensemble);
+  if (first)
+    dEncoded_.noalias() = scale * dx;
+  else
+    dEncoded_.noalias() += scale * dx;
 }
 
 template <typename S>
@@ -117,8 +149,9 @@ double RewardHeadsT<S>::trainEpochByLabel(const LabelledSegments& data,
       batchSegments_[j] = data.segment[m];
       y_[j] = static_cast<S>(data.value[m]);
     }
-    // One gathered minibatch for all K x E members; the members read it in place.
-    const nn::ConstRefT<S> x = gather(data, batchSegments_.data(), b);
+    // One gathered minibatch for all K x E members; the members read it (or its encoding)
+    // in place.
+    const nn::ConstRefT<S> x = headInput(gather(data, batchSegments_.data(), b), true);
     score_.resize(1, b);
     dScore_.resize(1, b);
     dStep_.resize(1, static_cast<nn::Index>(b) * t);
@@ -133,9 +166,14 @@ double RewardHeadsT<S>::trainEpochByLabel(const LabelledSegments& data,
         nn::segmentMeanForward<S>(logits, t, score_);
         loss_sum += nn::bceWithLogits<S>(score_, y_, w_, dScore_);
         nn::segmentMeanBackward<S>(dScore_, t, dStep_);
-        net.backward(dStep_);
+        const nn::ConstRefT<S> dx = net.backward(dStep_, hasEncoder());
+        if (hasEncoder()) addEncodedGradient(dx, k == 0 && e == 0);
         optimizers_[k * e_count + e].step(net);
       }
+    }
+    if (hasEncoder()) {
+      encoder_.backward(dEncoded_);
+      encoder_optimizer_.step(encoder_);
     }
     ++batches;
   }
@@ -170,7 +208,7 @@ double RewardHeadsT<S>::trainEpochBySegment(const LabelledSegments& data,
       const int pb = std::min(kSegmentsPerPass, b - p0);
       batchSegments_.resize(pb);
       for (int j = 0; j < pb; ++j) batchSegments_[j] = sums.segments[order[start + p0 + j]];
-      const nn::ConstRefT<S> x = gather(data, batchSegments_.data(), pb);
+      const nn::ConstRefT<S> x = headInput(gather(data, batchSegments_.data(), pb), true);
       score_.resize(1, pb);
       dScore_.resize(1, pb);
       dStep_.resize(1, static_cast<nn::Index>(pb) * t);
@@ -187,12 +225,15 @@ double RewardHeadsT<S>::trainEpochBySegment(const LabelledSegments& data,
           nn::segmentMeanForward<S>(net.forwardNoCopy(x, true), t, score_);
           loss_sum += summedBceWithLogits<S>(score_, w_, y_, scale, dScore_);
           nn::segmentMeanBackward<S>(dScore_, t, dStep_);
-          net.backward(dStep_, false, /*accumulate=*/p0 > 0);
+          const nn::ConstRefT<S> dx = net.backward(dStep_, hasEncoder(), /*accumulate=*/p0 > 0);
+          if (hasEncoder()) addEncodedGradient(dx, k == 0 && e == 0);
         }
       }
+      if (hasEncoder()) encoder_.backward(dEncoded_, false, /*accumulate=*/p0 > 0);
     }
     for (int k = 0; k < k_count; ++k)
       for (int e = 0; e < e_count; ++e) optimizers_[k * e_count + e].step(heads_[k].member(e));
+    if (hasEncoder()) encoder_optimizer_.step(encoder_);
     ++batches;
   }
   return loss_sum / (static_cast<double>(batches) * k_count * e_count);
@@ -205,7 +246,7 @@ Eigen::MatrixXd RewardHeadsT<S>::segmentScores(const LabelledSegments& data) {
   Eigen::MatrixXd out(numClusters() * e_count, s_count);
   for (int start = 0; start < s_count; start += chunk) {
     const int b = std::min(chunk, s_count - start);
-    const nn::ConstRefT<S> x = segmentRange(data, start, b);
+    const nn::ConstRefT<S> x = headInput(segmentRange(data, start, b), false);
     score_.resize(1, b);
     for (int k = 0; k < numClusters(); ++k)
       for (int e = 0; e < e_count; ++e) {
@@ -225,7 +266,7 @@ template <typename S>
 nn::MatrixT<S> RewardHeadsT<S>::stepRewards(int k, const nn::ConstRefT<S>& features) {
   if (k < 0 || k >= numClusters())
     throw Error(msg("reward heads: cluster ", k, " is not in [0, ", numClusters(), ")"));
-  return heads_[k].forward(features, false);
+  return heads_[k].forward(headInput(features, false), false);
 }
 
 template <typename S>

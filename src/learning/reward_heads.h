@@ -10,6 +10,8 @@
 // leaky ELBO use (see leaky_em.h). Templated on the scalar so tests can run in double.
 // Under `aggregate: segments` the M-step runs once per distinct segment with the labels'
 // coefficients summed (segment_aggregation.h); docs/learning.md says what that changes.
+// Optionally (HeadEncoderConfig) one trainable encoder sits in front of every head, trained
+// with them on their losses: PREC without SPR (docs/reward-models.md, "Ablations").
 #include <cstdint>
 #include <vector>
 
@@ -28,6 +30,18 @@ namespace prec::learning {
 //              minibatches of `batch` distinct segments.
 enum class SegmentAggregation { kNone, kSegments };
 
+// An encoder in front of the heads: input -> hidden... -> latent, ReLU and dropout after each
+// hidden layer (the SPR encoder's shape), shared by every cluster and member. The M-step trains
+// it on the sum over clusters of the member-mean loss (the objective the E-step scores), with
+// AdamW at the heads' lr and weight_decay; scoring and rewards run it without dropout. Not a
+// reward_heads: key: the PREC-noSPR ablation sets it from spr:. latent 0 = no encoder, the
+// heads read their input directly (PREC).
+struct HeadEncoderConfig {
+  std::vector<int> hidden;
+  int latent = 0;
+  double dropout = 0;
+};
+
 // The reward_heads: section of a run config (config/paper.yaml documents every key).
 struct RewardHeadConfig {
   int ensemble = 0;
@@ -37,6 +51,7 @@ struct RewardHeadConfig {
   double weight_decay = 0;
   int batch = 0;  // labels (kNone) or distinct segments (kSegments) per minibatch; <= 0: all
   SegmentAggregation aggregate = SegmentAggregation::kNone;
+  HeadEncoderConfig encoder;  // set in code, never read from reward_heads: (see above)
 };
 // Every key is required; throws prec::Error naming the key and the file.
 RewardHeadConfig rewardHeadConfigFrom(const ConfigSection& section);
@@ -49,6 +64,12 @@ class RewardHeadsT {
 
   int numClusters() const { return static_cast<int>(heads_.size()); }
   int ensembleSize() const { return config_.ensemble; }
+  // Rows of the input the heads read: the encoder's input when there is one.
+  int inputDim() const;
+  bool hasEncoder() const { return config_.encoder.latent > 0; }
+  // The trainable encoder (only when hasEncoder()).
+  nn::MlpT<S>& encoder() { return encoder_; }
+  const nn::MlpT<S>& encoder() const { return encoder_; }
   const RewardHeadConfig& config() const { return config_; }
   nn::EnsembleT<S>& head(int k) { return heads_[k]; }
   const nn::EnsembleT<S>& head(int k) const { return heads_[k]; }
@@ -66,7 +87,8 @@ class RewardHeadsT {
   // forward per segment, then a table look-up per label (userLogLikelihoodFromScores).
   Eigen::MatrixXd userLogLikelihood(const LabelledSegments& data);
 
-  // Per-step reward of cluster k (the ensemble's mean logit), 1 x n, for relabelling.
+  // Per-step reward of cluster k (the ensemble's mean logit), 1 x n, for relabelling. With an
+  // encoder, `features` is the encoder's input.
   nn::MatrixT<S> stepRewards(int k, const nn::ConstRefT<S>& features);
 
   // FLOPs of forward + backward per labelled transition and per head member (for the bench).
@@ -82,9 +104,17 @@ class RewardHeadsT {
   // The steps of segments [start, start + count): the cache itself when S is float (no copy),
   // else a gathered copy.
   nn::ConstRefT<S> segmentRange(const LabelledSegments& data, int start, int count);
+  // What the heads read for the columns x: x itself, or its encoding (with dropout when
+  // training). x's storage must stay unchanged until the encoder's backward.
+  nn::ConstRefT<S> headInput(const nn::ConstRefT<S>& x, bool training);
+  // Member e's input gradient, into the encoder's output gradient (accumulated over members).
+  void addEncodedGradient(const nn::ConstRefT<S>& dx, bool first);
   RewardHeadConfig config_;
   std::vector<nn::EnsembleT<S>> heads_;
   std::vector<nn::AdamWT<S>> optimizers_;  // one per (cluster, member): index k*E + e
+  nn::MlpT<S> encoder_;                    // empty without an encoder
+  nn::AdamWT<S> encoder_optimizer_;
+  nn::MatrixT<S> dEncoded_;  // dLoss/d(encoder output) of the current pass
   // Workspaces reused across minibatches (no allocation after the first batch).
   nn::MatrixT<S> x_, dStep_, score_, dScore_;
   nn::VectorT<S> y_, w_;

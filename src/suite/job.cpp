@@ -18,6 +18,7 @@
 #include "deploy/sha256.h"
 #include "eval/welfare.h"
 #include "learning/labelled_inputs.h"
+#include "learning/reward_models/prec_ablations.h"
 #include "learning/reward_models/reward_model.h"
 #include "learning/reward_models/reward_models_config.h"
 #include "learning/spr.h"
@@ -510,7 +511,7 @@ double fitEpochs(const std::string& method, const learning::RewardModelConfig& c
   if (base == "RLDHP") return m.rldhp_epochs;
   if (base == "IdEmb") return m.idemb_epochs;
   if (base == "VPL") return m.vpl_epochs;
-  if (base == "PREC") {
+  if (base == "PREC" || learning::isPrecAblation(base)) {  // the ablations keep PREC's schedule
     const learning::LeakyEmConfig& em = c.clustering.em;
     return em.init_epochs + em.iterations * em.epochs_per_iteration;
   }

@@ -8,6 +8,7 @@
 #include "data/pool.h"
 #include "deploy/sha256.h"
 #include "eval/welfare.h"
+#include "learning/reward_models/prec_ablations.h"
 #include "learning/reward_models/reward_model.h"
 #include "learning/spr.h"
 #include "pipeline/snapshot_selection.h"
@@ -74,7 +75,8 @@ int SuitePlan::finishedCount() const {
 int expectedRewards(const std::string& method, int users) {
   const std::string base = methodBase(method);
   if (base == "Pooled" || base == "RLDHP") return 1;
-  if (base == "PREC") return std::stoi(method.substr(method.find('(') + 1));
+  if (base == "PREC" || learning::isPrecAblation(base))
+    return std::stoi(method.substr(method.find('(') + 1));
   return users;
 }
 

@@ -34,7 +34,7 @@ class PrecRewardModel : public RewardModel {
 
   nn::Matrix stepRewards(int reward, const StepInputs& x) override {
     checkReward(reward);
-    const int dim = heads_.head(0).config().sizes.front();
+    const int dim = heads_.inputDim();
     if (x.features.rows() != dim)
       throw Error(
           msg(name(), ": features have ", x.features.rows(), " rows, the heads take ", dim));
@@ -56,7 +56,9 @@ class PrecRewardModel : public RewardModel {
   RewardHeads heads_;
 };
 
-int parseK(const std::string& argument) {
+}  // namespace
+
+int parsePrecK(const std::string& method, const std::string& argument) {
   std::size_t used = 0;
   int k = 0;
   try {
@@ -65,13 +67,15 @@ int parseK(const std::string& argument) {
     used = 0;
   }
   if (argument.empty() || used != argument.size() || k < 1)
-    throw Error(msg("reward model PREC(K): K '", argument, "' is not an integer >= 1"));
+    throw Error(msg("reward model ", method, "(K): K '", argument, "' is not an integer >= 1"));
   return k;
 }
 
+namespace {
+
 const bool kRegistered =
     registerRewardModel("PREC", [](const RewardModelConfig& c, const std::string& argument) {
-      return std::make_unique<PrecRewardModel>(c.clustering, parseK(argument));
+      return std::make_unique<PrecRewardModel>(c.clustering, parsePrecK("PREC", argument));
     });
 
 }  // namespace

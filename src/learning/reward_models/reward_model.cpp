@@ -8,10 +8,11 @@
 namespace prec::learning {
 namespace {
 
-// The PREC paper's order of the welfare comparison.
+// The PREC paper's order of the welfare comparison, then PREC's ablations (its Table 2).
 OrderedRegistry<RewardModelFactory>& registry() {
   static OrderedRegistry<RewardModelFactory> table(
-      "reward model", {"Pooled", "Indiv", "RLDHP", "IdEmb", "VPL", "PREC"});
+      "reward model", {"Pooled", "Indiv", "RLDHP", "IdEmb", "VPL", "PREC", "PREC-noSPR",
+                       "PREC-noLeaky", "PREC-noBoth"});
   return table;
 }
 

@@ -85,8 +85,9 @@ using RewardModelFactory = std::function<std::unique_ptr<RewardModel>(
     const RewardModelConfig& config, const std::string& argument)>;
 
 bool registerRewardModel(const std::string& name, RewardModelFactory factory);
-// Registered names in the PREC paper's order (Pooled, Indiv, RLDHP, IdEmb, VPL, PREC), then
-// any others alphabetically. PREC is registered bare; build it as "PREC(K)".
+// Registered names in the PREC paper's order (Pooled, Indiv, RLDHP, IdEmb, VPL, PREC, then
+// PREC's ablations PREC-noSPR, PREC-noLeaky, PREC-noBoth), then any others alphabetically.
+// PREC and its ablations are registered bare; build them as "PREC(K)", "PREC-noSPR(K)".
 std::vector<std::string> rewardModelNames();
 // "Pooled", "PREC(3)", ... Throws prec::Error naming the method and listing the known ones,
 // or naming the argument when the method refuses it.

@@ -80,7 +80,8 @@ RewardModelsConfig rewardModelsConfigFrom(const ConfigSection& section) {
 }
 
 RewardModelConfig rewardModelConfigFrom(const Config& config) {
-  return {rewardModelsConfigFrom(config.section("reward_models")), clusteringConfigFrom(config)};
+  return {rewardModelsConfigFrom(config.section("reward_models")), clusteringConfigFrom(config),
+          sprConfigFrom(config.section("spr"))};
 }
 
 }  // namespace prec::learning

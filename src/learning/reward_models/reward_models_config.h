@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "learning/baselines/clustering_method.h"
+#include "learning/spr.h"
 #include "util/config.h"
 
 namespace prec::learning {
@@ -55,12 +56,14 @@ struct RewardModelsConfig {
 RewardModelsConfig rewardModelsConfigFrom(const ConfigSection& section);
 
 // Everything a reward model may be built from: its own section, and PREC's reward_heads:, em:
-// and baselines: sections (Pooled and Indiv use PREC's head architecture; PREC(K) all three).
+// and baselines: sections (Pooled and Indiv use PREC's head architecture; PREC(K) all three),
+// and spr: (PREC-noSPR's encoder takes the SPR encoder's shape).
 struct RewardModelConfig {
   RewardModelsConfig models;
   ClusteringConfig clustering;
+  SprConfig spr;
 };
-// Reads the reward_models:, reward_heads:, em: and baselines: sections of a run config.
+// Reads the reward_models:, reward_heads:, em:, baselines: and spr: sections of a run config.
 RewardModelConfig rewardModelConfigFrom(const Config& config);
 
 }  // namespace prec::learning

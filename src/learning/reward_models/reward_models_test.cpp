@@ -26,7 +26,9 @@ std::string errorOf(const std::function<void()>& f) {
 
 TEST(RewardModels, RegistryInThePapersOrder) {
   const std::vector<std::string> names = rewardModelNames();
-  const std::vector<std::string> paper = {"Pooled", "Indiv", "RLDHP", "IdEmb", "VPL", "PREC"};
+  const std::vector<std::string> paper = {"Pooled",     "Indiv",        "RLDHP",
+                                          "IdEmb",      "VPL",          "PREC",
+                                          "PREC-noSPR", "PREC-noLeaky", "PREC-noBoth"};
   std::vector<std::string> expected;
   for (const auto& n : paper)
     if (std::find(names.begin(), names.end(), n) != names.end()) expected.push_back(n);
