@@ -13,8 +13,11 @@
 #include "deploy/bundle.h"
 #include "deploy/manifest.h"
 #include "util/error.h"
+#include "util/error_test_support.h"
 
 namespace prec::deploy::testing {
+
+using prec::errorOf;
 
 namespace fs = std::filesystem;
 
@@ -27,15 +30,6 @@ inline std::string readAll(const fs::path& path) {
 
 inline void writeAll(const fs::path& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
-}
-
-inline std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 inline ValidationCheck check(const std::string& name, double threshold, double value) {

@@ -8,6 +8,7 @@
 
 #include "pipeline/learner_config.h"
 #include "util/error.h"
+#include "util/error_test_support.h"
 
 namespace prec::pipeline {
 namespace {
@@ -15,15 +16,6 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kLearnerYaml = std::string(PREC_TEST_ROOT) + "/config/learner.yaml";
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 LearnerConfig defaults() {
   LearnerConfig c;

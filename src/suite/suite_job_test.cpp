@@ -21,6 +21,7 @@
 #include "suite/suite_config.h"
 #include "util/config.h"
 #include "util/error.h"
+#include "util/error_test_support.h"
 
 namespace prec::suite {
 namespace {
@@ -69,14 +70,6 @@ class Suite : public ::testing::Test {
   std::string oneJob(const std::string& method, const std::string& seeds = "[0]") const {
     return "  methods: [" + method + "]\n  seeds: " + seeds +
            "\n  noise: [0]\n  labels_per_user: {hopper: [6]}\n  iql_steps: [20]\n";
-  }
-  static std::string errorOf(const std::function<void()>& f) {
-    try {
-      f();
-    } catch (const Error& e) {
-      return e.what();
-    }
-    return "";
   }
   fs::path root_;
 };

@@ -8,6 +8,7 @@
 
 #include "util/config.h"
 #include "util/error.h"
+#include "util/error_test_support.h"
 
 namespace prec {
 namespace {
@@ -18,7 +19,8 @@ class UtilConfig : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("prec_util_cfg_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("prec_util_cfg_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::create_directories(dir_ / "sub");
     std::ofstream(dir_ / "base.yaml")
         << "em: {nu: 0.05, iterations: 8}\ndata: {users: 30, hidden: [1, 2]}\n";
@@ -27,14 +29,6 @@ class UtilConfig : public ::testing::Test {
   std::string write(const std::string& name, const std::string& text) {
     std::ofstream(dir_ / name) << text;
     return (dir_ / name).string();
-  }
-  static std::string errorOf(const std::function<void()>& f) {
-    try {
-      f();
-    } catch (const Error& e) {
-      return e.what();
-    }
-    return "";
   }
   fs::path dir_;
 };

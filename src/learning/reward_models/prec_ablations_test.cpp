@@ -7,18 +7,10 @@
 #include "learning/reward_models/reward_models_test_support.h"
 #include "learning/reward_models/user_subset.h"
 #include "util/error.h"
+#include "util/error_test_support.h"
 
 namespace prec::learning {
 namespace {
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 // The test-scale config with small heads (at a higher lr, so the short schedule learns) and a
 // small SPR shape (the encoder PREC-noSPR trains takes it).

@@ -11,18 +11,10 @@
 #include "learning/reward_models/reward_models_test_support.h"
 #include "learning/reward_models/user_subset.h"
 #include "util/error.h"
+#include "util/error_test_support.h"
 
 namespace prec::learning {
 namespace {
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(RewardModels, RegistryInThePapersOrder) {
   const std::vector<std::string> names = rewardModelNames();
