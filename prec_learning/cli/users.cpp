@@ -31,7 +31,8 @@ const char* kUsage =
     "       prec users noise-rates --pools DIR_OR_PATTERN [--seeds 3 --users N --labels M]\n"
     "                          [--config DIR]\n"
     "       prec users describe --pool FILE [--csv phi.csv] [--config DIR]\n"
-    "       prec users calibrate --pool FILE [--speed-quantile 50] [--holdout] [--config DIR]\n"
+    "       prec users calibrate --pool FILE [--speed-quantile 50] [--holdout [--seed 0]]\n"
+    "                        [--config DIR]\n"
     "  a pools pattern contains {env} (data/pools/{env}.h5); a directory means DIR/{env}.h5\n"
     "  --config DIR: descriptors.yaml, users.yaml and paper.yaml (noise levels; data: gives the\n"
     "  defaults of --users, --labels and --eta). Default ./config, then the installed\n"
@@ -182,19 +183,22 @@ int describe(const Flags& f) {
   return 0;
 }
 
-// --holdout fits on the even segment rows and checks the spread on the odd ones.
+// --holdout calibrates on one seeded half of the pool's episodes and checks the spread on the
+// other half (users::splitSegmentsByEpisode).
 int calibrate(const Flags& f) {
   const data::Pool pool = data::loadPool(f.require("pool"));
   const bool holdout = f.has("holdout");
+  const users::SegmentHalves halves =
+      holdout ? users::splitSegmentsByEpisode(pool, static_cast<std::uint64_t>(f.getInt("seed", 0)))
+              : users::SegmentHalves{pool, pool};
   const users::DescriptorConfig p =
-      users::calibrate(holdout ? users::everyOtherSegment(pool, 0) : pool,
-                       descriptorsFor(f, pool.env), f.getDouble("speed-quantile", 50));
+      users::calibrate(halves.fit, descriptorsFor(f, pool.env), f.getDouble("speed-quantile", 50));
   std::fputs(users::formatCalibration(p).c_str(), stdout);
-  if (holdout) std::fputs("held-out (odd) segments:\n", stderr);
-  std::fputs(users::formatSpread(
-                 users::describeSpread(holdout ? users::everyOtherSegment(pool, 1) : pool, p))
-                 .c_str(),
-             stderr);
+  if (holdout)
+    std::fprintf(stderr, "fitted on %zu segments, checked on the other %zu (split seed %s):\n",
+                 halves.fit.segment_starts.size(), halves.check.segment_starts.size(),
+                 f.get("seed", "0").c_str());
+  std::fputs(users::formatSpread(users::describeSpread(halves.check, p)).c_str(), stderr);
   return 0;
 }
 
@@ -218,7 +222,8 @@ int runUsers(const std::vector<std::string>& args) {
         {"pools", "seeds", "users", "labels", "seed", "eta", "envs", "config", "config-dir"}));
   if (sub == "describe") return describe(Flags(args, 2, {"pool", "csv", "config", "config-dir"}));
   if (sub == "calibrate")
-    return calibrate(Flags(args, 2, {"pool", "speed-quantile", "holdout", "config", "config-dir"}));
+    return calibrate(
+        Flags(args, 2, {"pool", "speed-quantile", "holdout", "seed", "config", "config-dir"}));
   std::fprintf(stderr, "prec users: unknown subcommand '%s'\n%s", sub.c_str(), kUsage);
   return 2;
 }

@@ -8,6 +8,7 @@
 #include "robots/robot_info.h"
 #include "users/scripted_users.h"
 #include "util/error.h"
+#include "util/rng.h"
 
 namespace prec::users {
 namespace {
@@ -133,12 +134,35 @@ DescriptorConfig calibrate(const data::Pool& pool, DescriptorConfig p, double sp
   return p;
 }
 
-data::Pool everyOtherSegment(const data::Pool& pool, int parity) {
-  data::Pool half = pool;
-  half.segment_starts.clear();
-  for (std::size_t j = parity & 1; j < pool.segment_starts.size(); j += 2)
-    half.segment_starts.push_back(pool.segment_starts[j]);
-  return half;
+SegmentHalves splitSegmentsByEpisode(const data::Pool& pool, std::uint64_t seed) {
+  // Segments per episode: segment_starts is sorted and no segment crosses an episode end.
+  std::vector<std::vector<std::int64_t>> by_episode(pool.episodes.size());
+  std::size_t e = 0;
+  for (const std::int64_t start : pool.segment_starts) {
+    while (e < pool.episodes.size() && start >= pool.episodes[e].start + pool.episodes[e].length)
+      ++e;
+    if (e == pool.episodes.size() || start < pool.episodes[e].start)
+      throw Error(msg("spread split: segment start ", start, " is in no episode of the pool"));
+    by_episode[e].push_back(start);
+  }
+  std::vector<std::size_t> order(by_episode.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  SplitMix64 rng(seed);
+  for (std::size_t i = order.size(); i > 1; --i)  // Fisher-Yates
+    std::swap(order[i - 1], order[rng.next() % i]);
+
+  SegmentHalves h{pool, pool};
+  h.fit.segment_starts.clear();
+  h.check.segment_starts.clear();
+  const std::size_t half = (pool.segment_starts.size() + 1) / 2;
+  for (const std::size_t i : order) {
+    auto& side = h.fit.segment_starts.size() < half ? h.fit : h.check;
+    side.segment_starts.insert(side.segment_starts.end(), by_episode[i].begin(),
+                               by_episode[i].end());
+  }
+  std::sort(h.fit.segment_starts.begin(), h.fit.segment_starts.end());
+  std::sort(h.check.segment_starts.begin(), h.check.segment_starts.end());
+  return h;
 }
 
 std::string formatCalibration(const DescriptorConfig& p) {

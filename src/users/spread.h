@@ -2,6 +2,7 @@
 // The descriptor-spread check (docs/users.md): over a pool's segments each component needs
 // std >= 0.15 and a 5th-95th percentile range >= 0.5, and every pairwise |corr| <= 0.8.
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -43,9 +44,14 @@ std::string formatSpread(const SpreadStats& s);
 // halfcheetah and ant the target speed is first set to the given quantile of segment mean forward
 // speed.
 DescriptorConfig calibrate(const data::Pool& pool, DescriptorConfig p, double speed_quantile);
-// The pool with every other segment only (parity 0: rows 0, 2, 4...; 1: rows 1, 3...), for
-// checking calibration on segments it was not fitted on.
-data::Pool everyOtherSegment(const data::Pool& pool, int parity);
+// Two halves of the pool's segments, for calibrating on one and checking the spread on the
+// other. The split is by whole episodes, in a seeded random order: the segments of one episode
+// are alike, so an episode on both sides would let the check see what the fit saw. `fit` takes
+// episodes until it holds at least half of the segments; `check` holds the rest.
+struct SegmentHalves {
+  data::Pool fit, check;
+};
+SegmentHalves splitSegmentsByEpisode(const data::Pool& pool, std::uint64_t seed);
 // The YAML text of one env's entry, for config/descriptors.yaml.
 std::string formatCalibration(const DescriptorConfig& p);
 
