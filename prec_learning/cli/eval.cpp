@@ -9,8 +9,9 @@
 #include "deploy/bundle.h"
 #include "eval/clustering_experiment.h"
 #include "eval/run_welfare.h"
-#include "pipeline/run_dir.h"
 #include "learning/baselines/clustering_method.h"
+#include "learning/heldout.h"
+#include "pipeline/run_dir.h"
 #include "robots/robot_info.h"
 #include "users/preference_dists.h"
 #include "util/config.h"
@@ -26,12 +27,16 @@ const char* kUsage =
     "  LABELS.h5 (its ground_truth/w) under the policy serving them\n"
     "usage: prec eval clustering [--envs all|hopper,...] [--dists all|three_groups,...]\n"
     "          [--k 2,3,5] [--seeds 0,1,2] [--methods all|PREC,...] [--config FILE]\n"
-    "          [--config-dir DIR] [--pools PATTERN] [--noise 0] [--out results/clustering]\n"
+    "          [--config-dir DIR] [--pools PATTERN] [--noise 0] [--heldout-share 0]\n"
+    "          [--out results/clustering]\n"
     "  --config      run config: spr, baselines, reward_heads, em, data and noise all come\n"
     "                from it (default DIR/paper.yaml)\n"
     "  --config-dir  descriptors.yaml and users.yaml (default ./config, then the installed\n"
     "                share/prec/config)\n"
     "  --pools       pool files, {env} replaced (default data/pools/{env}.h5 beside DIR)\n"
+    "  --heldout-share S  hold out a seeded share S of each user's labels before clustering\n"
+    "                and report each partition's held-out label accuracy (0: every label\n"
+    "                clusters, the seed's protocol; runs of another share go in another --out)\n"
     "  finished runs (JSON under OUT/runs/) are read back, not redone\n";
 
 std::vector<std::string> split(const std::string& s) {
@@ -74,8 +79,8 @@ int runWelfare(const std::vector<std::string>& args) {
   const std::string out = f.get("out", run_dir + "/welfare.md");
   f.rejectUnknown();
   const std::string bundle = run_dir + "/bundle";
-  const std::string env = deploy::manifestFromJson(
-      pipeline::readText(bundle + "/" + deploy::kManifestFileName)).env;
+  const std::string env =
+      deploy::manifestFromJson(pipeline::readText(bundle + "/" + deploy::kManifestFileName)).env;
   const users::DescriptorConfig desc = users::descriptorConfig(
       users::descriptorsConfigFrom(Config::load(dir + "/descriptors.yaml").section("descriptors")),
       env);
@@ -94,9 +99,9 @@ int runEval(const std::vector<std::string>& args) {
     std::fputs(kUsage, stderr);
     return 2;
   }
-  const Flags f(
-      args, 2,
-      {"envs", "dists", "k", "seeds", "methods", "config", "config-dir", "pools", "noise", "out"});
+  const Flags f(args, 2,
+                {"envs", "dists", "k", "seeds", "methods", "config", "config-dir", "pools", "noise",
+                 "heldout-share", "out"});
   eval::ClusteringExperimentConfig spec;
   const std::string envs = f.get("envs", "all");
   spec.envs = envs == "all" ? robots::robotNames() : split(envs);
@@ -113,6 +118,8 @@ int runEval(const std::vector<std::string>& args) {
   spec.pool_pattern = f.get("pools", projectDir(dir) + "/data/pools/{env}.h5");
   spec.out_dir = f.get("out", "results/clustering");
   spec.noise_level = static_cast<int>(f.getInt("noise", 0));
+  spec.heldout_share = f.getDouble("heldout-share", 0);
+  learning::heldOutCount(0, spec.heldout_share);  // names heldout_share when outside [0, 1)
   const learning::ClusteringConfig methods_config = learning::clusteringConfigFrom(spec.config);
   for (const auto& m : spec.methods) learning::makeClusteringMethod(m, methods_config);  // names
 

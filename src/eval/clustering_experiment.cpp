@@ -13,6 +13,7 @@
 #include "eval/clustering_metrics.h"
 #include "eval/silhouette_bound.h"
 #include "learning/baselines/clustering_method.h"
+#include "learning/heldout.h"
 #include "learning/labelled_inputs.h"
 #include "learning/leaky_em.h"
 #include "learning/spr_features.h"
@@ -30,6 +31,8 @@ namespace {
 // best-found partition of the true weights gets to the optimum (docs/learning.md).
 constexpr int kBoundRestarts = 100;
 constexpr std::uint64_t kStreamSilhouetteBound = 7001;
+constexpr std::uint64_t kStreamHeldOutSplit = 7002;
+constexpr std::uint64_t kStreamHeldOutHeads = 7003;
 
 using nlohmann::json;
 using nlohmann::ordered_json;
@@ -74,11 +77,11 @@ learning::Encoder envEncoder(const data::Pool& pool, const ClusteringExperimentC
 }
 
 // Labels -> LabelledSegments over the distinct labelled segments, and their phi.
-learning::LabelledSegments buildInputs(const users::SampledLabels& s, const data::Pool& pool,
+learning::LabelledSegments buildInputs(const data::LabelSet& labels, const data::Pool& pool,
                                        learning::Encoder& encoder,
                                        const users::DescriptorConfig& desc, Eigen::MatrixXd* phi) {
   std::vector<std::int64_t> rows;
-  learning::LabelledSegments d = learning::labelledSegmentsFrom(s.labels, pool, encoder, &rows);
+  learning::LabelledSegments d = learning::labelledSegmentsFrom(labels, pool, encoder, &rows);
   phi->resize(static_cast<Eigen::Index>(rows.size()), 3);
   for (std::size_t j = 0; j < rows.size(); ++j)
     phi->row(static_cast<Eigen::Index>(j)) =
@@ -110,6 +113,8 @@ void writeRunJson(const fs::path& path, const RunScore& r, const Eigen::MatrixXd
       {"sh_bound_at_most_k", r.bound_at_most_k},
       {"empty_clusters",
        r.empty_clusters.empty() ? ordered_json() : ordered_json(r.empty_clusters)},
+      {"heldout_share", r.heldout_share},
+      {"heldout_accuracy", r.heldout_accuracy},  // null when nothing was held out
       {"seconds", r.seconds},
       {"users", users},
       {"diagnostics", ordered_json::parse(diagnostics)}};
@@ -153,6 +158,8 @@ RunScore readRunJson(const fs::path& path, Eigen::MatrixXd* w) {
                              : std::string();
     else if (j.at("diagnostics").is_object() && j.at("diagnostics").contains("elbo_log"))
       r.empty_clusters = "unrecorded";
+    if (j.contains("heldout_share")) r.heldout_share = j.at("heldout_share").get<double>();
+    r.heldout_accuracy = numberOrUnknown(j, "heldout_accuracy");
     const json& users = j.at("users");
     w->resize(static_cast<Eigen::Index>(users.size()), 3);
     for (std::size_t i = 0; i < users.size(); ++i)
@@ -162,6 +169,12 @@ RunScore readRunJson(const fs::path& path, Eigen::MatrixXd* w) {
   } catch (const json::exception& e) {
     throw Error(msg(path.string(), ": not a finished run (", e.what(), "); delete it to redo"));
   }
+}
+
+// Every head epoch of a leaky-EM run (the initial M-step and every iteration's): the budget
+// the held-out refit gives each method's partition, so its heads are trained as much as PREC's.
+int headEpochsOfEm(const learning::LeakyEmConfig& em) {
+  return em.init_epochs + em.iterations * em.epochs_per_iteration;
 }
 
 }  // namespace
@@ -197,7 +210,7 @@ std::vector<RunScore> runClusteringExperiment(const ClusteringExperimentConfig& 
       for (std::uint64_t seed : spec.seeds) {
         const fs::path dir =
             fs::path(spec.out_dir) / "runs" / env / dist / ("seed" + std::to_string(seed));
-        std::unique_ptr<learning::LabelledSegments> inputs;
+        std::unique_ptr<learning::LabelledSegments> inputs, heldout;
         Eigen::MatrixXd phi, w;
         for (int k : spec.ks)
           for (const std::string& method : spec.methods) {
@@ -206,6 +219,10 @@ std::vector<RunScore> runClusteringExperiment(const ClusteringExperimentConfig& 
             if (fs::exists(file)) {
               Eigen::MatrixXd stored_w;
               RunScore r = readRunJson(file, &stored_w);
+              if (r.heldout_share != spec.heldout_share)
+                throw Error(msg(file.string(), ": made with heldout_share ", r.heldout_share,
+                                ", this experiment holds out ", spec.heldout_share,
+                                "; use another --out or delete the run"));
               if (std::isnan(r.bound_all_k)) fillBound(r, stored_w);
               out.push_back(r);
               bar.advance();
@@ -219,8 +236,13 @@ std::vector<RunScore> runClusteringExperiment(const ClusteringExperimentConfig& 
               ss.pool_path = pool_path;
               const users::SampledLabels s = users::sampleUsers(ss, *pool, ucfg);
               w = s.truth.w;
+              const learning::HeldOutSplit split = learning::splitHeldOut(
+                  s.labels, spec.heldout_share, deriveSeed(seed, kStreamHeldOutSplit));
               inputs = std::make_unique<learning::LabelledSegments>(
-                  buildInputs(s, *pool, *encoder, ucfg.descriptors, &phi));
+                  buildInputs(split.train, *pool, *encoder, ucfg.descriptors, &phi));
+              if (spec.heldout_share > 0)
+                heldout = std::make_unique<learning::LabelledSegments>(
+                    learning::labelledSegmentsFrom(split.heldout, *pool, *encoder));
             }
             const auto t0 = std::chrono::steady_clock::now();
             auto m = learning::makeClusteringMethod(method, methods);
@@ -247,6 +269,13 @@ std::vector<RunScore> runClusteringExperiment(const ClusteringExperimentConfig& 
             if (used_all_k >= 2 && used_all_k <= data.users - 1)
               r.sh_all_k = silhouetteScore(w, a.all_k);
             fillBound(r, w);
+            r.heldout_share = spec.heldout_share;
+            if (heldout)
+              r.heldout_accuracy =
+                  learning::partitionHeldOutAccuracy(
+                      *inputs, *heldout, a.all_k, k, methods.reward_heads,
+                      headEpochsOfEm(methods.em), deriveSeed(seed, kStreamHeldOutHeads))
+                      .accuracy;
             writeRunJson(file, r, w, a, diagnostics);
             out.push_back(r);
             bar.advance();

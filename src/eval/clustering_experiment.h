@@ -4,7 +4,9 @@
 // segments once, run every clustering method at every K, and score the assignment with SH
 // and CH in the ground-truth weight space. Next to that seed-style SH: the all-K SH (every
 // empty cluster filled with the method's worst-explained users, as K deployed policies would
-// serve them) and the attainable SH bound on the same users (eval/silhouette_bound.h).
+// serve them) and the attainable SH bound on the same users (eval/silhouette_bound.h); with a
+// held-out share, also the held-out label accuracy of each user's cluster head, the figure a
+// deployer can see without ground truth.
 // One JSON per run (users' w, assignments, scores, bounds, method diagnostics) under
 // <out>/runs/; a run whose JSON exists is read back, not redone.
 #include <cstdint>
@@ -32,6 +34,11 @@ struct ClusteringExperimentConfig {
   std::string pool_pattern;  // {env} is replaced by the env name
   std::string out_dir;
   int noise_level = 0;
+  // Share of each user's labels held out before clustering (seeded, learning::splitHeldOut);
+  // every method then clusters on the rest, and each run reports the held-out accuracy of its
+  // partition (learning::partitionHeldOutAccuracy, as many head epochs as a whole leaky-EM run). 0,
+  // the seed's protocol: every label is used and there is no held-out accuracy.
+  double heldout_share = 0;
   bool progress = true;
 };
 
@@ -54,6 +61,10 @@ struct RunScore {
   // em.empty_clusters of a leaky-EM run ("keep" or "reassign"; "unrecorded" in a run JSON
   // written before it was recorded); "" for methods without the rule.
   std::string empty_clusters;
+  // The experiment's heldout_share (0 in a run JSON written before it was recorded), and the
+  // held-out label accuracy of the deployed (all-K) partition; kUnknown when the share is 0.
+  double heldout_share = 0;
+  double heldout_accuracy = kUnknown;
 };
 
 std::vector<RunScore> runClusteringExperiment(const ClusteringExperimentConfig& spec);
@@ -86,7 +97,8 @@ ScoredAssignments scoredAssignments(const std::string& method, const std::vector
 // mean per column and every method whose paired two-sided Wilcoxon p >= 0.05 against it are
 // bold; pairs are the (env, dist, seed) runs (per env: the (dist, seed) runs). Per K the
 // columns are SH, CH, all-K SH (bold by the same rule), all-K SH as a percentage of the
-// all-K bound (mean over runs) and the clusters used; then the mean bounds per K, and a line
+// all-K bound (mean over runs), the clusters used and, when the runs held labels out, the
+// held-out accuracy (bold by the same rule); then the mean bounds per K, and a line
 // naming PREC's empty-cluster rule. Table 1 ends with the mean number of non-empty clusters.
 std::string table1Markdown(const std::vector<RunScore>& runs,
                            const std::vector<std::string>& methods, const std::vector<int>& ks);

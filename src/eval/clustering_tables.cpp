@@ -16,10 +16,19 @@ constexpr double kAlpha = 0.05;
 
 using Key = std::tuple<std::string, std::string, std::uint64_t>;  // env, dist, seed
 
-// The per-K columns of the tables, in order.
-enum class Column { kSh, kCh, kShAllK, kPercentOfBound, kUsed };
-constexpr Column kColumns[] = {Column::kSh, Column::kCh, Column::kShAllK, Column::kPercentOfBound,
-                               Column::kUsed};
+// The per-K columns of the tables, in order; the held-out accuracy only when a run has one.
+enum class Column { kSh, kCh, kShAllK, kPercentOfBound, kUsed, kHeldOut };
+
+std::vector<Column> columnsOf(const std::vector<RunScore>& runs) {
+  std::vector<Column> c = {Column::kSh, Column::kCh, Column::kShAllK, Column::kPercentOfBound,
+                           Column::kUsed};
+  for (const RunScore& r : runs)
+    if (!std::isnan(r.heldout_accuracy)) {
+      c.push_back(Column::kHeldOut);
+      break;
+    }
+  return c;
+}
 
 const char* header(Column c) {
   switch (c) {
@@ -33,6 +42,8 @@ const char* header(Column c) {
       return "% of bound";
     case Column::kUsed:
       return "used";
+    case Column::kHeldOut:
+      return "held-out acc";
   }
   return "";
 }
@@ -49,7 +60,7 @@ const char* format(Column c) {
   }
 }
 bool boldable(Column c) {
-  return c == Column::kSh || c == Column::kCh || c == Column::kShAllK;
+  return c == Column::kSh || c == Column::kCh || c == Column::kShAllK || c == Column::kHeldOut;
 }
 
 double value(const RunScore& r, Column c) {
@@ -64,6 +75,8 @@ double value(const RunScore& r, Column c) {
       return percentOfAllKBound(r);
     case Column::kUsed:
       return r.non_empty;
+    case Column::kHeldOut:
+      return r.heldout_accuracy;
   }
   return RunScore::kUnknown;
 }
@@ -161,18 +174,19 @@ std::string ruleLine(const std::vector<RunScore>& runs, const std::string& env) 
 
 std::string table(const std::vector<RunScore>& runs, const std::vector<std::string>& methods,
                   const std::vector<int>& ks, const std::string& env, bool with_env_column) {
+  const std::vector<Column> columns = columnsOf(runs);
   std::ostringstream o;
   o << (with_env_column ? "| Env " : "") << "| Method |";
   for (int k : ks)
-    for (Column c : kColumns) o << " K=" << k << " " << header(c) << " |";
+    for (Column c : columns) o << " K=" << k << " " << header(c) << " |";
   o << "\n" << (with_env_column ? "|---" : "") << "|---|";
   for (std::size_t i = 0; i < ks.size(); ++i)
-    for (std::size_t c = 0; c < std::size(kColumns); ++c) o << "---:|";
+    for (std::size_t c = 0; c < columns.size(); ++c) o << "---:|";
   o << "\n";
   std::map<std::pair<int, Column>, std::map<std::string, std::map<Key, double>>> cols;
   std::map<std::pair<int, Column>, std::map<std::string, bool>> bold;
   for (int k : ks)
-    for (Column c : kColumns) {
+    for (Column c : columns) {
       cols[{k, c}] = collect(runs, k, c, env);
       if (boldable(c)) bold[{k, c}] = boldColumn(cols[{k, c}]);
     }
@@ -180,7 +194,7 @@ std::string table(const std::vector<RunScore>& runs, const std::vector<std::stri
     if (with_env_column) o << "| " << env << " ";
     o << "| " << m << " |";
     for (int k : ks)
-      for (Column c : kColumns) {
+      for (Column c : columns) {
         auto& col = cols[{k, c}];
         if (!col.count(m)) {
           o << " – |";

@@ -146,6 +146,19 @@ TEST(ClusteringScoring, ReadsBackRunsWrittenBeforeAllKAndBounds) {
   EXPECT_NEAR(km.bound_at_most_k, std::max(exhaustiveBest(w, 2), exhaustiveBest(w, 3)), 1e-12);
   EXPECT_GE(km.bound_all_k, km.sh);
   EXPECT_GE(prec.bound_at_most_k, prec.sh);
+  // Those runs held nothing out: an experiment that holds labels out must not read them back.
+  EXPECT_EQ(km.heldout_share, 0.0);
+  EXPECT_TRUE(std::isnan(km.heldout_accuracy));
+  spec.heldout_share = 0.2;
+  try {
+    runClusteringExperiment(spec);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("made with heldout_share 0, this experiment holds out 0.2"),
+        std::string::npos)
+        << e.what();
+  }
   fs::remove_all(out);
 }
 

@@ -91,6 +91,17 @@ TEST(ClusteringTables, AllKColumnsBoundsAndRule) {
   EXPECT_NE(u.find("reassign (7 runs), unrecorded (1 run)."), std::string::npos) << u;
 }
 
+TEST(ClusteringTables, HeldOutAccuracyColumnOnlyWhenRunsHeldLabelsOut) {
+  std::vector<RunScore> rs = runs(0.5, 0.0);
+  EXPECT_EQ(table1Markdown(rs, {"A", "B"}, {2}).find("held-out acc"), std::string::npos);
+  // B's partitions predict held-out labels better on all 8 pairs: B alone is bold there.
+  for (RunScore& r : rs) r.heldout_accuracy = (r.method == "A" ? 0.70 : 0.80) + 0.01 * r.seed;
+  const std::string t = table1Markdown(rs, {"A", "B"}, {2});
+  EXPECT_NE(t.find("| K=2 used | K=2 held-out acc |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| 2.00 | 0.735 |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| 1.00 | **0.835** |"), std::string::npos) << t;
+}
+
 TEST(ClusteringTables, PercentOfBound) {
   RunScore r;
   r.sh_all_k = 0.3;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "learning/leaky_em.h"
 #include "nn/rng.h"
 #include "util/error.h"
 
@@ -10,6 +11,9 @@ namespace prec::learning {
 namespace {
 
 constexpr std::uint64_t kStreamHeldOut = 0x68656c646f7574ULL;  // "heldout"
+// The partition's heads: their initial weights, then their M-step.
+constexpr std::uint64_t kStreamPartitionHeads = 1;
+constexpr std::uint64_t kStreamPartitionMStep = 2;
 
 void appendLabel(const data::LabelSet& from, std::size_t m, data::LabelSet& to) {
   to.user.push_back(from.user[m]);
@@ -84,6 +88,33 @@ HeldOutAccuracy heldOutAccuracy(RewardHeads& heads, int k, const LabelledSegment
   }
   if (out.counted > 0) out.accuracy = static_cast<double>(out.correct) / out.counted;
   return out;
+}
+
+HeldOutAccuracy partitionHeldOutAccuracy(const LabelledSegments& train,
+                                         const LabelledSegments& heldout, const std::vector<int>& z,
+                                         int k, const RewardHeadConfig& config, int epochs,
+                                         std::uint64_t seed) {
+  if (static_cast<int>(z.size()) != train.num_users)
+    throw Error(msg("held-out accuracy: the partition has ", z.size(), " users, the labels ",
+                    train.num_users));
+  std::vector<std::vector<int>> members(k);
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    if (z[i] < 0 || z[i] >= k)
+      throw Error(
+          msg("held-out accuracy: user ", i, " is in cluster ", z[i], ", not in [0, ", k, ")"));
+    members[z[i]].push_back(static_cast<int>(i));
+  }
+  RewardHeads heads(config, train.featureDim(), k, nn::deriveSeed(seed, kStreamPartitionHeads));
+  leakyMStep(train, heads, z, 0.0, epochs, nn::deriveSeed(seed, kStreamPartitionMStep));
+  HeldOutAccuracy total;
+  for (int c = 0; c < k; ++c) {
+    if (members[c].empty()) continue;
+    const HeldOutAccuracy a = heldOutAccuracy(heads, c, heldout, members[c]);
+    total.correct += a.correct;
+    total.counted += a.counted;
+  }
+  if (total.counted > 0) total.accuracy = static_cast<double>(total.correct) / total.counted;
+  return total;
 }
 
 }  // namespace prec::learning

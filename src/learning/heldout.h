@@ -41,4 +41,15 @@ struct HeldOutAccuracy {
 HeldOutAccuracy heldOutAccuracy(RewardHeads& heads, int k, const LabelledSegments& heldout,
                                 const std::vector<int>& users);
 
+// The held-out accuracy of a hard partition, for comparing clustering methods that have no
+// reward heads of their own: one head ensemble per cluster of `z` (K clusters) is fitted on
+// that cluster's users' training labels alone (the M-step with nu = 0, `epochs` epochs, seeded),
+// and every user's held-out labels are scored by their cluster's head. The result pools all
+// clusters' counted labels. Throws prec::Error when z's size is not train.num_users or a
+// cluster index is outside [0, K).
+HeldOutAccuracy partitionHeldOutAccuracy(const LabelledSegments& train,
+                                         const LabelledSegments& heldout, const std::vector<int>& z,
+                                         int k, const RewardHeadConfig& config, int epochs,
+                                         std::uint64_t seed);
+
 }  // namespace prec::learning

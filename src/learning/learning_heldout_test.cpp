@@ -7,6 +7,7 @@
 #include <set>
 
 #include "learning/heldout.h"
+#include "learning/synthetic_labels_test_support.h"
 #include "util/error.h"
 
 namespace prec::learning {
@@ -187,6 +188,51 @@ TEST(HeldOutAccuracy, OutOfRangeNamesTheClusterOrUser) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("user 5"), std::string::npos) << e.what();
   }
+}
+
+// Every fifth label of each user held out, the rest for training; both keep the features.
+std::pair<LabelledSegments, LabelledSegments> everyFifthHeldOut(const LabelledSegments& all) {
+  LabelledSegments train = all, held = all;
+  for (LabelledSegments* d : {&train, &held}) {
+    d->user.clear(), d->segment.clear(), d->value.clear(), d->weight.clear();
+  }
+  for (int m = 0; m < all.numLabels(); ++m)
+    addLabel(m % 5 == 4 ? held : train, all.user[m], all.segment[m], all.value[m], all.weight[m]);
+  return {train, held};
+}
+
+TEST(PartitionHeldOutAccuracy, TheTrueGroupsPredictHeldOutLabelsBetterThanMixedOnes) {
+  SyntheticSpec spec;  // 12 users in two groups (user i in group i % 2) that label differently
+  spec.labels_per_user = 60;
+  const SyntheticSet set = makeSyntheticSet(spec);
+  const auto [train, held] = everyFifthHeldOut(set.data);
+  RewardHeadConfig heads = tinyHeads();
+  heads.batch = 32;
+  std::vector<int> mixed(spec.users);  // each cluster holds half of each group
+  for (int u = 0; u < spec.users; ++u) mixed[u] = (u / 2) % 2;
+  const HeldOutAccuracy truth = partitionHeldOutAccuracy(train, held, set.group, 2, heads, 30, 5);
+  const HeldOutAccuracy wrong = partitionHeldOutAccuracy(train, held, mixed, 2, heads, 30, 5);
+  EXPECT_EQ(truth.counted, spec.users * spec.labels_per_user / 5);  // every held-out label
+  EXPECT_EQ(wrong.counted, truth.counted);
+  EXPECT_GT(truth.accuracy, 0.8);
+  EXPECT_GT(truth.accuracy, wrong.accuracy + 0.1);
+  // Seeded: the same call gives the same heads.
+  EXPECT_EQ(partitionHeldOutAccuracy(train, held, set.group, 2, heads, 30, 5).correct,
+            truth.correct);
+}
+
+TEST(PartitionHeldOutAccuracy, BadPartitionNamesTheUser) {
+  const SyntheticSet set = makeSyntheticSet(SyntheticSpec{});
+  const auto [train, held] = everyFifthHeldOut(set.data);
+  std::vector<int> z(set.data.num_users, 0);
+  z[3] = 2;
+  try {
+    partitionHeldOutAccuracy(train, held, z, 2, tinyHeads(), 1, 0);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("user 3 is in cluster 2"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(partitionHeldOutAccuracy(train, held, {0, 1}, 2, tinyHeads(), 1, 0), Error);
 }
 
 }  // namespace
