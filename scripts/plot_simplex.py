@@ -14,7 +14,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-ORDER = ["Random", "K-Means", "MLP", "K-Means (Axis)", "W-K-Means (Axis)", "PREC"]
+ORDER = ["Random", "K-Means", "MLP", "K-Means (Axis)", "W-K-Means (Axis)", "PREC", "PREC+"]
 # Vertices: feat1 top, feat2 bottom right, feat3 bottom left (the seed's layout).
 VERT = [(0.5, math.sqrt(3) / 2), (1.0, 0.0), (0.0, 0.0)]
 
