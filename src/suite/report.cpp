@@ -181,18 +181,51 @@ std::vector<const JobOutcome*> variantJobs(const std::vector<const JobOutcome*>&
   return out;
 }
 
-std::vector<AblationRow> ablationRowsOf(const std::vector<const JobOutcome*>& ptrs) {
-  std::vector<AblationRow> rows;
-  std::map<Metric, std::map<std::string, TieCandidate>> candidates;
+// Each variant's finished cell per K, in ablationVariants() order.
+std::vector<std::map<int, MethodCell>> finishedAblationCells(
+    const std::vector<const JobOutcome*>& ptrs) {
+  std::vector<std::map<int, MethodCell>> out;
   for (const AblationVariant& v : ablationVariants()) {
-    AblationRow row{v, {}, {}, {}};
-    std::map<Metric, std::vector<double>> per_k;
-    std::map<Metric, TieCandidate> cand;
+    std::map<int, MethodCell> by_k;
     for (int k : ablationKs()) {
       std::map<std::string, MethodCell> cells = cellsOf(variantJobs(ptrs, v.method, k));
-      if (cells.empty() || cells.begin()->second.results.empty()) continue;
-      const MethodCell& c = cells.begin()->second;
-      row.ks.push_back(k);
+      if (!cells.empty() && !cells.begin()->second.results.empty())
+        by_k.emplace(k, cells.begin()->second);
+    }
+    out.push_back(std::move(by_k));
+  }
+  return out;
+}
+
+// The K finished by every variant that finished any (none if two share no K).
+std::vector<int> commonKs(const std::vector<std::map<int, MethodCell>>& finished) {
+  std::vector<int> common;
+  for (int k : ablationKs()) {
+    bool everywhere = false;
+    for (const auto& by_k : finished) {
+      if (by_k.empty()) continue;
+      everywhere = by_k.count(k) > 0;
+      if (!everywhere) break;
+    }
+    if (everywhere) common.push_back(k);
+  }
+  return common;
+}
+
+std::vector<AblationRow> ablationRowsOf(const std::vector<const JobOutcome*>& ptrs) {
+  const std::vector<std::map<int, MethodCell>> finished = finishedAblationCells(ptrs);
+  const std::vector<int> common = commonKs(finished);
+  std::vector<AblationRow> rows;
+  std::map<Metric, std::map<std::string, TieCandidate>> candidates;
+  for (std::size_t i = 0; i < ablationVariants().size(); ++i) {
+    const AblationVariant& v = ablationVariants()[i];
+    AblationRow row{v, {}, {}, {}, {}};
+    for (const auto& kv : finished[i]) row.finished_ks.push_back(kv.first);
+    if (!finished[i].empty()) row.ks = common;
+    std::map<Metric, std::vector<double>> per_k;
+    std::map<Metric, TieCandidate> cand;
+    for (int k : row.ks) {
+      const MethodCell& c = finished[i].at(k);
       for (Metric m : allMetrics()) {
         per_k[m].push_back(c.stats(m).mean);
         for (const auto& kv : c.candidate(m, msg("K", k, "/")).samples) cand[m].samples.insert(kv);
@@ -230,21 +263,33 @@ std::string ablationMarkdown(const GroupKey& g, const std::vector<const JobOutco
       const bool b = row.bold.at(m);
       o << " " << (b ? "**" : "") << fixed3(v->second) << (b ? "**" : "") << " |";
     }
-    std::vector<int> planned, absent;
+    std::vector<int> planned, absent, unshared;
     for (int k : ablationKs()) {
+      const auto has = [k](const std::vector<int>& v) {
+        return std::find(v.begin(), v.end(), k) != v.end();
+      };
       if (!variantJobs(group, row.variant.method, k).empty()) planned.push_back(k);
-      if (std::find(row.ks.begin(), row.ks.end(), k) == row.ks.end()) absent.push_back(k);
+      if (!has(row.finished_ks)) absent.push_back(k);
+      if (has(row.finished_ks) && !has(row.ks)) unshared.push_back(k);
     }
+    std::vector<std::string> notes;
+    if (!absent.empty())
+      notes.push_back("no finished " + row.variant.method + "(" + joined(absent) + ")");
+    if (!unshared.empty())
+      notes.push_back("K = " + joined(unshared) +
+                      " finished but left out: not every variant has it");
+    std::string note;
+    for (const std::string& n : notes) note += (note.empty() ? " (" : "; ") + n;
+    if (!note.empty()) note += ")";
     if (planned.empty())
       o << " missing: no " << row.variant.method << "(K) in the suite |\n";
-    else if (row.ks.empty())
+    else if (row.finished_ks.empty())
       o << " missing: no finished run of " << row.variant.method << "(" << joined(planned)
         << ") |\n";
+    else if (row.ks.empty())
+      o << " not compared: no K that every variant finished" << note << " |\n";
     else
-      o << " " << joined(row.ks)
-        << (absent.empty() ? ""
-                           : " (no finished " + row.variant.method + "(" + joined(absent) + "))")
-        << " |\n";
+      o << " " << joined(row.ks) << note << " |\n";
   }
   return o.str();
 }
@@ -538,8 +583,9 @@ std::string welfareReportMarkdown(const std::vector<JobOutcome>& outcomes,
     }
   }
   if (hasAblations(methods)) {
-    o << "\n# Ablations (Table 2)\n\nEach cell: the mean over the K present of each PREC(K) "
-         "variant's mean over the seeds that finished. Bold as above, the pairs taken on the "
+    o << "\n# Ablations (Table 2)\n\nEach cell: the mean over K of each PREC(K) variant's "
+         "mean over the seeds that finished, over the K that every variant with a finished run "
+         "has, so that every row averages the same K. Bold as above, the pairs taken on the "
          "same K and seed.\n";
     for (const auto& [g, group] : groups) o << ablationMarkdown(g, group);
   }
@@ -606,6 +652,7 @@ json welfareReportJson(const std::vector<JobOutcome>& outcomes,
         cell["variant"] = row.variant.label;
         cell["method"] = row.variant.method;
         cell["ks"] = row.ks;
+        cell["finished_ks"] = row.finished_ks;
         cell["metric"] = metricName(m);
         const auto v = row.value.find(m);
         cell["mean"] = v == row.value.end() ? json(nullptr) : json(v->second);

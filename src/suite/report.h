@@ -86,7 +86,9 @@ struct TieCandidate {
 std::map<std::string, bool> boldMethods(const std::map<std::string, TieCandidate>& candidates,
                                         double alpha = kTieAlpha);
 
-// Table 2's rows: full PREC and its ablations, each averaged over K = 2, 3, 5.
+// Table 2's rows: full PREC and its ablations, each averaged over K = 2, 3, 5, or over the
+// K that every variant with a finished run has (a mean over another K set would add the
+// effect of K to the variant's).
 struct AblationVariant {
   std::string label;   // "PREC", "w/o leaky EM", ...
   std::string method;  // method name without K: "PREC", "PREC-noLeaky", ...
@@ -99,7 +101,8 @@ bool hasAblations(const std::vector<std::string>& methods);
 // One row of the ablation table in one (env, dist, noise, budget, steps) group.
 struct AblationRow {
   AblationVariant variant;
-  std::vector<int> ks;             // K with at least one finished run, of ablationKs()
+  std::vector<int> finished_ks;    // K with at least one finished run, of ablationKs()
+  std::vector<int> ks;             // the K its value averages: those every variant finished
   std::map<Metric, double> value;  // per metric: the mean over ks of each K's mean over seeds
   std::map<Metric, bool> bold;
 };

@@ -131,7 +131,7 @@ TEST(SuiteReport, TheWelfareTableBoldsPerColumnAndNamesCodeVersions) {
   EXPECT_EQ(md.find("Ablations"), std::string::npos) << md;  // no ablation method
 }
 
-TEST(SuiteReport, TheAblationTableAveragesOverThePresentKAndSaysWhatIsMissing) {
+TEST(SuiteReport, TheAblationTableAveragesEveryRowOverTheSameKAndSaysWhatIsMissing) {
   std::vector<JobOutcome> o;
   // PREC at K = 2 (seeds 0, 1) and K = 3 (seed 0); K = 5 not run.
   o.push_back(finished(result("PREC(2)", 0, {0.6, 0.7, 0.8}, 0, 50, 1)));
@@ -144,30 +144,52 @@ TEST(SuiteReport, TheAblationTableAveragesOverThePresentKAndSaysWhatIsMissing) {
   const std::vector<AblationRow> rows = ablationRows(o);
   ASSERT_EQ(rows.size(), 4u);
   EXPECT_EQ(rows[0].variant.label, "PREC");
-  EXPECT_EQ(rows[0].ks, (std::vector<int>{2, 3}));
-  // K=2: seed means 0.7 and 0.5 -> 0.6; K=3: 0.3; the row: (0.6 + 0.3) / 2.
-  EXPECT_NEAR(rows[0].value.at(Metric::kUtilitarian), 0.45, 1e-12);
-  // Egalitarian over the single worst-off user: K=2 (0.6 + 0.4) / 2 = 0.5, K=3 0.2.
-  EXPECT_NEAR(rows[0].value.at(Metric::kEgalitarian), 0.35, 1e-12);
+  EXPECT_EQ(rows[0].finished_ks, (std::vector<int>{2, 3}));
+  // Only K = 3 is finished by both PREC and w/o SPR, so both rows average K = 3 alone: PREC's
+  // K = 2 (0.6) would otherwise lift its row to 0.45 against w/o SPR's K = 3 only.
+  EXPECT_EQ(rows[0].ks, (std::vector<int>{3}));
+  EXPECT_NEAR(rows[0].value.at(Metric::kUtilitarian), 0.3, 1e-12);
+  EXPECT_NEAR(rows[0].value.at(Metric::kEgalitarian), 0.2, 1e-12);  // the worst-off user
   EXPECT_EQ(rows[2].variant.label, "w/o SPR");
   EXPECT_EQ(rows[2].ks, (std::vector<int>{3}));
   EXPECT_NEAR(rows[2].value.at(Metric::kUtilitarian), 0.23, 1e-12);
+  EXPECT_TRUE(rows[1].finished_ks.empty());
   EXPECT_TRUE(rows[1].ks.empty());
   EXPECT_TRUE(rows[1].value.empty());
   EXPECT_TRUE(rows[0].bold.at(Metric::kUtilitarian));
-  // w/o SPR pairs with PREC on (K=3, seed 0) only: three pairs, all lower (by 0.1, 0.08,
-  // 0.03), exact p = 2/8 = 0.25.
+  // w/o SPR pairs with PREC on (K=3, seed 0): three pairs, all lower (by 0.1, 0.08, 0.03),
+  // exact p = 2/8 = 0.25.
   EXPECT_TRUE(rows[2].bold.at(Metric::kUtilitarian));
 
   const std::vector<std::string> methods = {"PREC(2)", "PREC(3)", "PREC(5)", "PREC-noSPR(3)",
                                             "PREC-noLeaky(2)"};
   const std::string md = welfareReportMarkdown(o, methods, "v1", "");
-  EXPECT_NE(md.find("| PREC | **0.450** | **0.350** |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| 2, 3 (no finished PREC(5)) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| PREC | **0.300** | **0.200** |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 3 (no finished PREC(5); K = 2 finished but left out: not every variant "
+                    "has it) |"),
+            std::string::npos)
+      << md;
   EXPECT_NE(md.find("| w/o leaky EM | – | – | – | missing: no finished run of PREC-noLeaky(2) |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| w/o both | – | – | – | missing: no PREC-noBoth(K) in the suite |"),
+            std::string::npos)
+      << md;
+}
+
+TEST(SuiteReport, AblationVariantsThatShareNoKAreNotCompared) {
+  std::vector<JobOutcome> o;
+  o.push_back(finished(result("PREC(2)", 0, {0.6, 0.7, 0.8}, 0, 50, 1)));
+  o.push_back(finished(result("PREC-noSPR(3)", 0, {0.1, 0.22, 0.37}, 0, 50, 1)));
+  const std::vector<AblationRow> rows = ablationRows(o);
+  EXPECT_EQ(rows[0].finished_ks, (std::vector<int>{2}));
+  EXPECT_TRUE(rows[0].ks.empty());
+  EXPECT_TRUE(rows[0].value.empty());
+  EXPECT_TRUE(rows[2].value.empty());
+  const std::string md = welfareReportMarkdown(o, {"PREC(2)", "PREC-noSPR(3)"}, "v1", "");
+  EXPECT_NE(md.find("| PREC | – | – | – | not compared: no K that every variant finished (no "
+                    "finished PREC(3, 5); K = 2 finished but left out: not every variant has "
+                    "it) |"),
             std::string::npos)
       << md;
 }
