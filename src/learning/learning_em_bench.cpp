@@ -1,7 +1,8 @@
 // One leaky-EM iteration (E-step + epochs_per_iteration epochs of every head, K = 3, the
 // seed's head sizes) at N users x 50 labels on synthetic 128-d features, against the FLOP
-// bound: counted FLOPs / the GEMM peak of this machine measured in the same process
-// (BM_GemmPeak, a 256^3 sgemm through the same BLAS, per CPU second).
+// bound: counted FLOPs / the GEMM peak of this machine measured in the same process (the
+// 256^3 sgemm of nn/bench_peak.h, one BLAS thread, per CPU second), right before and right
+// after each iteration.
 //   args: {users, epochs per iteration, distinct}
 //   distinct = 1: one cached segment per label (N x 50 segments x 50 steps x 128 floats: at
 //                 N = 3,000 the 7.5M x 128 floats = 3.84 GB); the E-step then runs
@@ -15,9 +16,11 @@
 //   cpu_s, estep_cpu_s, mstep_cpu_s   CPU seconds of the iteration and its two halves
 //   us_per_transition                 cpu_s / (N x 50 x 50) in microseconds (linearity goal)
 //   GFLOP                             counted GEMM FLOPs (training fwd+bwd + E-step forward)
-//   GFLOPS_cpu, peak_GFLOPS_cpu       GFLOP / cpu_s, and the 256^3 sgemm peak of this run
-//   ratio_to_bound                    cpu_s / (GFLOP / peak); the goal is <= 1.5
-//   peak_after_GFLOPS_cpu, ratio_to_bound_after   the same with the peak re-measured after
+//   GFLOPS_cpu                        GFLOP / cpu_s
+//   peak_before_GFLOPS_cpu, peak_after_GFLOPS_cpu   the sgemm peak just before and just after
+//   peak_spread                       |before - after| / the higher: how far the shared host's
+//                                     clock moved during the iteration (above 0.1, distrust)
+//   ratio_to_bound                    cpu_s / (GFLOP / the higher peak); the goal is <= 1.5
 //   segments, cache_MB                distinct cached segments and the cache's bytes
 //   rss_MB                            peak RSS of the process (getrusage ru_maxrss) so far
 //   load1                             the 1-minute load average when the iteration ended
@@ -37,8 +40,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <random>
@@ -51,6 +54,7 @@
 #include "learning/spr.h"
 #include "learning/spr_features.h"
 #include "learning/synthetic_labels_test_support.h"
+#include "nn/bench_peak.h"
 #include "nn/blas.h"
 #include "util/load_average.h"
 
@@ -59,11 +63,7 @@ namespace {
 
 constexpr int kPoolSegments = 2000, kT = 50, kDim = 128, kK = 3, kLabels = 50;
 
-double cpuSeconds() {
-  timespec t;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
+using nn::bench::processCpuSeconds;
 
 double peakRssMb() {
   rusage u{};
@@ -71,34 +71,23 @@ double peakRssMb() {
   return double(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 }
 
-double gPeakCpu = 0;  // best 256^3 sgemm GFLOPS per CPU second measured in this process
-
-// 256^3 sgemm (Eigen product -> OpenBLAS) for about `seconds` of CPU; GFLOPS per CPU second.
-double sgemmPeakCpu(double seconds) {
-  nn::warmBlas();  // Eigen's product calls sgemm directly: warm first, or the peak reads low
-  const int n = 256;
-  nn::Matrix a = nn::Matrix::Random(n, n), b = nn::Matrix::Random(n, n), c(n, n);
-  for (int i = 0; i < 10; ++i) c.noalias() = a * b;
-  long iters = 0;
-  const double start = cpuSeconds();
-  double used = 0;
-  while (used < seconds) {
-    for (int i = 0; i < 50; ++i) c.noalias() = a * b;
-    iters += 50;
-    used = cpuSeconds() - start;
-  }
-  benchmark::DoNotOptimize(c.data());
-  return 2.0 * n * n * n * double(iters) / used / 1e9;
+// The 256^3 sgemm peak per CPU second, one BLAS thread: the best of five 0.1 s trials.
+double peakCpuNow() {
+  return nn::bench::sgemmPeak(1, 0.1, 5).cpu;
 }
 
-void BM_GemmPeak(benchmark::State& state) {
-  double best = 0;
-  for (auto _ : state) best = std::max(best, sgemmPeakCpu(0.1));
-  gPeakCpu = std::max(gPeakCpu, best);
-  state.counters["peak_GFLOPS_cpu"] = best;
-  state.counters["load1"] = loadAverage1();
+// The FLOP-bound counters of an iteration of `cpu` seconds and `flops` counted FLOPs, with the
+// peak measured just before and just after it. An iteration takes minutes and the shared
+// host's clock moves meanwhile, so the bound takes the higher peak (the stricter ratio).
+void boundCounters(benchmark::State& state, double cpu, double flops, double peak_before,
+                   double peak_after) {
+  const double peak = std::max(peak_before, peak_after);
+  state.counters["GFLOPS_cpu"] = flops / 1e9 / cpu;
+  state.counters["peak_before_GFLOPS_cpu"] = peak_before;
+  state.counters["peak_after_GFLOPS_cpu"] = peak_after;
+  state.counters["peak_spread"] = std::abs(peak_before - peak_after) / peak;
+  state.counters["ratio_to_bound"] = cpu / (flops / 1e9 / peak);
 }
-BENCHMARK(BM_GemmPeak)->Iterations(5)->Unit(benchmark::kMillisecond);
 
 // The labels of `pool` with one private cached segment each (a copy of the pool segment).
 LabelledSegments distinctSegments(const LabelledSegments& pool) {
@@ -134,19 +123,18 @@ void BM_EmIteration(benchmark::State& state) {
   std::vector<int> z(spec.users);
   for (int i = 0; i < spec.users; ++i) z[i] = i % kK;
   const Eigen::VectorXd log_rho = uniformLogPrior(kK);
-  if (gPeakCpu <= 0)
-    for (int i = 0; i < 5; ++i) gPeakCpu = std::max(gPeakCpu, sgemmPeakCpu(0.1));
   // Warm-up (untimed): one E-step touches the heads' workspaces (9 members x 12,800 columns)
   // once; a real EM pays that at its initialisation, not per iteration. It changes no weight.
   benchmark::DoNotOptimize(heads.userLogLikelihood(data).sum());
+  const double peak_before = peakCpuNow();
   double estep = 0, mstep = 0;
   for (auto _ : state) {
-    const double t0 = cpuSeconds();
+    const double t0 = processCpuSeconds();
     const Eigen::MatrixXd ll = heads.userLogLikelihood(data);  // E-step
     z = hardAssignment(ll, log_rho);
-    const double t1 = cpuSeconds();
+    const double t1 = processCpuSeconds();
     benchmark::DoNotOptimize(leakyMStep(data, heads, z, 0.05, epochs, 3));  // M-step
-    const double t2 = cpuSeconds();
+    const double t2 = processCpuSeconds();
     estep += t1 - t0;
     mstep += t2 - t1;
   }
@@ -164,14 +152,7 @@ void BM_EmIteration(benchmark::State& state) {
   state.counters["mstep_cpu_s"] = mstep / iters;
   state.counters["us_per_transition"] = 1e6 * cpu / transitions;
   state.counters["GFLOP"] = flops / 1e9;
-  state.counters["GFLOPS_cpu"] = flops / 1e9 / cpu;
-  state.counters["peak_GFLOPS_cpu"] = gPeakCpu;
-  state.counters["ratio_to_bound"] = cpu / (flops / 1e9 / gPeakCpu);
-  // The CPU-second peak moves with the host's clock (shared VM): measure it again right after.
-  double after = 0;
-  for (int i = 0; i < 5; ++i) after = std::max(after, sgemmPeakCpu(0.1));
-  state.counters["peak_after_GFLOPS_cpu"] = after;
-  state.counters["ratio_to_bound_after"] = cpu / (flops / 1e9 / after);
+  boundCounters(state, cpu, flops, peak_before, peakCpuNow());
   state.counters["segments"] = data.numSegments();
   state.counters["cache_MB"] = double(data.features.size()) * sizeof(float) / 1e6;
   state.counters["rss_MB"] = peakRssMb();
@@ -254,22 +235,21 @@ void BM_EmIterationHopper(benchmark::State& state) {
   std::vector<int> z(users);
   for (int i = 0; i < users; ++i) z[i] = i % kK;
   const Eigen::VectorXd log_rho = uniformLogPrior(kK);
-  if (gPeakCpu <= 0)
-    for (int i = 0; i < 5; ++i) gPeakCpu = std::max(gPeakCpu, sgemmPeakCpu(0.1));
   benchmark::DoNotOptimize(heads.userLogLikelihood(data).sum());  // warm-up, as above
   const SegmentLabelSums sums = sumLabelsBySegment(data, Eigen::MatrixXd::Ones(users, 1));
   const int a = static_cast<int>(sums.segments.size());
   const int per_epoch = mode == 0 ? sums.labels : a;
   const int batch = hc.batch > 0 ? std::min(hc.batch, per_epoch) : per_epoch;
+  const double peak_before = peakCpuNow();
   double estep = 0, mstep = 0, wall = 0;
   for (auto _ : state) {
     const auto w0 = std::chrono::steady_clock::now();
-    const double t0 = cpuSeconds();
+    const double t0 = processCpuSeconds();
     const Eigen::MatrixXd ll = heads.userLogLikelihood(data);  // E-step
     z = hardAssignment(ll, log_rho);
-    const double t1 = cpuSeconds();
+    const double t1 = processCpuSeconds();
     benchmark::DoNotOptimize(leakyMStep(data, heads, z, 0.05, epochs, 3));  // M-step
-    const double t2 = cpuSeconds();
+    const double t2 = processCpuSeconds();
     estep += t1 - t0;
     mstep += t2 - t1;
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
@@ -288,9 +268,7 @@ void BM_EmIterationHopper(benchmark::State& state) {
   state.counters["estep_cpu_s"] = estep / iters;
   state.counters["mstep_cpu_s"] = mstep / iters;
   state.counters["GFLOP"] = flops / 1e9;
-  state.counters["GFLOPS_cpu"] = flops / 1e9 / cpu;
-  state.counters["peak_GFLOPS_cpu"] = gPeakCpu;
-  state.counters["ratio_to_bound"] = cpu / (flops / 1e9 / gPeakCpu);
+  boundCounters(state, cpu, flops, peak_before, peakCpuNow());
   state.counters["labels"] = sums.labels;
   state.counters["labelled_segments"] = a;
   state.counters["steps_per_epoch"] = (per_epoch + batch - 1) / batch;
