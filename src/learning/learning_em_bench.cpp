@@ -89,6 +89,34 @@ void boundCounters(benchmark::State& state, double cpu, double flops, double pea
   state.counters["ratio_to_bound"] = cpu / (flops / 1e9 / peak);
 }
 
+// The times of the benchmark's iterations of one EM round (E-step, hard assignment, leaky
+// M-step of `epochs` epochs), each averaged over the iterations.
+struct EmRoundTimes {
+  double estep_cpu = 0, mstep_cpu = 0, wall = 0;
+  double cpu() const { return estep_cpu + mstep_cpu; }
+};
+
+EmRoundTimes timeEmRounds(benchmark::State& state, const LabelledSegments& data, RewardHeads& heads,
+                          std::vector<int>& z, const Eigen::VectorXd& log_rho, int epochs) {
+  EmRoundTimes t;
+  for (auto _ : state) {
+    const auto w0 = std::chrono::steady_clock::now();
+    const double t0 = processCpuSeconds();
+    const Eigen::MatrixXd ll = heads.userLogLikelihood(data);  // E-step
+    z = hardAssignment(ll, log_rho);
+    const double t1 = processCpuSeconds();
+    benchmark::DoNotOptimize(leakyMStep(data, heads, z, 0.05, epochs, 3));  // M-step
+    t.estep_cpu += t1 - t0;
+    t.mstep_cpu += processCpuSeconds() - t1;
+    t.wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  }
+  const double iters = double(state.iterations());
+  t.estep_cpu /= iters;
+  t.mstep_cpu /= iters;
+  t.wall /= iters;
+  return t;
+}
+
 // The labels of `pool` with one private cached segment each (a copy of the pool segment).
 LabelledSegments distinctSegments(const LabelledSegments& pool) {
   LabelledSegments d;
@@ -127,19 +155,8 @@ void BM_EmIteration(benchmark::State& state) {
   // once; a real EM pays that at its initialisation, not per iteration. It changes no weight.
   benchmark::DoNotOptimize(heads.userLogLikelihood(data).sum());
   const double peak_before = peakCpuNow();
-  double estep = 0, mstep = 0;
-  for (auto _ : state) {
-    const double t0 = processCpuSeconds();
-    const Eigen::MatrixXd ll = heads.userLogLikelihood(data);  // E-step
-    z = hardAssignment(ll, log_rho);
-    const double t1 = processCpuSeconds();
-    benchmark::DoNotOptimize(leakyMStep(data, heads, z, 0.05, epochs, 3));  // M-step
-    const double t2 = processCpuSeconds();
-    estep += t1 - t0;
-    mstep += t2 - t1;
-  }
-  const double iters = double(state.iterations());
-  const double cpu = (estep + mstep) / iters;
+  const EmRoundTimes t = timeEmRounds(state, data, heads, z, log_rho, epochs);
+  const double cpu = t.cpu();
   const double transitions = double(spec.users) * kLabels * kT;
   const int members = kK * heads.ensembleSize();
   // Counted FLOPs (GEMMs only): training fwd+bwd on every labelled transition per head
@@ -148,8 +165,8 @@ void BM_EmIteration(benchmark::State& state) {
   const double flops = members * (epochs * transitions * heads.trainFlopsPerStep() +
                                   double(data.numSegments()) * kT * fwd);
   state.counters["cpu_s"] = cpu;
-  state.counters["estep_cpu_s"] = estep / iters;
-  state.counters["mstep_cpu_s"] = mstep / iters;
+  state.counters["estep_cpu_s"] = t.estep_cpu;
+  state.counters["mstep_cpu_s"] = t.mstep_cpu;
   state.counters["us_per_transition"] = 1e6 * cpu / transitions;
   state.counters["GFLOP"] = flops / 1e9;
   boundCounters(state, cpu, flops, peak_before, peakCpuNow());
@@ -241,21 +258,8 @@ void BM_EmIterationHopper(benchmark::State& state) {
   const int per_epoch = mode == 0 ? sums.labels : a;
   const int batch = hc.batch > 0 ? std::min(hc.batch, per_epoch) : per_epoch;
   const double peak_before = peakCpuNow();
-  double estep = 0, mstep = 0, wall = 0;
-  for (auto _ : state) {
-    const auto w0 = std::chrono::steady_clock::now();
-    const double t0 = processCpuSeconds();
-    const Eigen::MatrixXd ll = heads.userLogLikelihood(data);  // E-step
-    z = hardAssignment(ll, log_rho);
-    const double t1 = processCpuSeconds();
-    benchmark::DoNotOptimize(leakyMStep(data, heads, z, 0.05, epochs, 3));  // M-step
-    const double t2 = processCpuSeconds();
-    estep += t1 - t0;
-    mstep += t2 - t1;
-    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-  }
-  const double iters = double(state.iterations());
-  const double cpu = (estep + mstep) / iters;
+  const EmRoundTimes t = timeEmRounds(state, data, heads, z, log_rho, epochs);
+  const double cpu = t.cpu();
   const int members = kK * heads.ensembleSize();
   // Trained transitions per member and epoch: every weighted label's segment (mode 0) or every
   // labelled segment once (modes 1, 2); the E-step forward covers every pool segment.
@@ -264,9 +268,9 @@ void BM_EmIterationHopper(benchmark::State& state) {
   const double flops = members * (epochs * trained * heads.trainFlopsPerStep() +
                                   double(data.numSegments()) * kT * fwd);
   state.counters["cpu_s"] = cpu;
-  state.counters["wall_s"] = wall / iters;
-  state.counters["estep_cpu_s"] = estep / iters;
-  state.counters["mstep_cpu_s"] = mstep / iters;
+  state.counters["wall_s"] = t.wall;
+  state.counters["estep_cpu_s"] = t.estep_cpu;
+  state.counters["mstep_cpu_s"] = t.mstep_cpu;
   state.counters["GFLOP"] = flops / 1e9;
   boundCounters(state, cpu, flops, peak_before, peakCpuNow());
   state.counters["labels"] = sums.labels;
