@@ -55,7 +55,6 @@
 #include "learning/spr_features.h"
 #include "learning/synthetic_labels_test_support.h"
 #include "nn/bench_peak.h"
-#include "nn/blas.h"
 #include "util/load_average.h"
 
 namespace prec::learning {
