@@ -263,6 +263,52 @@ TEST(PoolTransitionsFrom, ColumnsAreThePoolsRows) {
   EXPECT_THROW(poolTransitions(pool), Error);
 }
 
+TEST(PoolTransitionsFrom, CarryEachTransitionsTierAndSegmentMembership) {
+  data::Pool pool;
+  pool.env = "hopper";
+  pool.obs_dim = 1;
+  pool.act_dim = 1;
+  pool.segment_length = 2;
+  pool.observations.assign(7, 0.f);
+  pool.actions.assign(7, 0.f);
+  pool.rewards.assign(7, 0.f);
+  pool.episodes = {{0, 2, data::Tier::kRandom, 0}, {2, 5, data::Tier::kExpert, 0}};
+  pool.segment_starts = {2, 4};  // transition 6, the expert episode's tail, is in no segment
+  const PoolTransitions t = poolTransitions(pool);
+  const std::vector<data::Tier> tiers = {
+      data::Tier::kRandom, data::Tier::kRandom, data::Tier::kExpert, data::Tier::kExpert,
+      data::Tier::kExpert, data::Tier::kExpert, data::Tier::kExpert};
+  EXPECT_EQ(t.tier, tiers);
+  EXPECT_EQ(t.in_segment, (std::vector<std::uint8_t>{0, 0, 1, 1, 1, 1, 0}));
+}
+
+// The reward_margin detail names each tier's and each segment group's own mean, so a tier the
+// users never labelled that lifts the pool mean is visible in the report.
+TEST_F(Gate, RewardMarginDetailBreaksThePoolMeanDownByTierAndLabelling) {
+  PoolTransitions pool = tinyPool();  // a[0] = 0.05 everywhere
+  pool.tier.assign(20, data::Tier::kExpert);
+  pool.in_segment.assign(20, 1);
+  for (int i = 0; i < 5; ++i) {  // five random-tier transitions outside every segment
+    pool.actions(0, i) = 0.85f;
+    pool.tier[i] = data::Tier::kRandom;
+    pool.in_segment[i] = 0;
+  }
+  const GateResult r = runGate(tinyGate(), "hopper", pool, {good(0)});
+  const ValidationCheck& margin = checkNamed(r.clusters.front(), kCheckRewardMargin);
+  // pool mean (5 x 0.85 + 15 x 0.05) / 20 = 0.25 > the policy's 0.1: the margin fails
+  EXPECT_FALSE(margin.passed);
+  EXPECT_NEAR(margin.value, 0.1 - 0.25, 1e-6);
+  for (const std::string needle :
+       {"vs 0.25 over the pool", "pool by tier: random 0.85 (5 steps), expert 0.05 (15 steps)",
+        "inside labelling segments 0.05 (15 steps), outside them (never labelled) 0.85 (5 steps)"})
+    EXPECT_NE(margin.detail.find(needle), std::string::npos) << needle << "\n" << margin.detail;
+  // without the optional vectors the detail is the plain comparison
+  const ValidationCheck plain = checkNamed(runOne(good(0)), kCheckRewardMargin);
+  EXPECT_EQ(plain.detail.find("pool by tier"), std::string::npos) << plain.detail;
+  pool.tier.pop_back();
+  EXPECT_THROW(runGate(tinyGate(), "hopper", pool, {good(0)}), Error);
+}
+
 TEST(GateConfig, ReadsEveryKeyAndNamesBadOnes) {
   const std::string ok =
       "gate:\n  rollout_episodes: 20\n  rollout_max_steps: 1000\n  rollout_seed: 7\n"

@@ -16,6 +16,14 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // 100k-transition pool.
 constexpr Eigen::Index kBatchColumns = 4096;
 
+std::string number(double v) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
 ValidationCheck check(const char* name, double threshold, double value, bool passed,
                       std::string detail) {
   return ValidationCheck{name, threshold, value, passed, std::move(detail)};
@@ -38,10 +46,10 @@ Eigen::MatrixXf poolActions(const GateCluster& c, const Eigen::MatrixXf& states,
   return out;
 }
 
-// Sum of the cluster's learned reward over (states, actions) pairs, in batches.
-double rewardSum(const GateCluster& c, const Eigen::MatrixXf& states,
-                 const Eigen::MatrixXf& actions, const char* what) {
-  double sum = 0;
+// The cluster's learned reward of every (states, actions) pair, in batches.
+Eigen::VectorXf rewardsOf(const GateCluster& c, const Eigen::MatrixXf& states,
+                          const Eigen::MatrixXf& actions, const char* what) {
+  Eigen::VectorXf out(states.cols());
   Eigen::MatrixXf s, a;
   for (Eigen::Index start = 0; start < states.cols(); start += kBatchColumns) {
     const Eigen::Index n = std::min(kBatchColumns, states.cols() - start);
@@ -51,9 +59,24 @@ double rewardSum(const GateCluster& c, const Eigen::MatrixXf& states,
     if (r.size() != n)
       throw Error(msg("gate: cluster ", c.index, ": reward returned ", r.size(), " values for ", n,
                       " ", what, " steps"));
-    sum += r.cast<double>().sum();
+    out.segment(start, n) = r;
   }
-  return sum;
+  return out;
+}
+
+double sumOf(const Eigen::VectorXf& r) {
+  return r.cast<double>().sum();
+}
+
+// Mean reward of the transitions whose group (a tier, or in/out of a segment) is g, "n/a" if
+// there are none; steps counts them.
+template <typename G>
+std::string groupMean(const Eigen::VectorXf& rewards, const std::vector<G>& group, G g) {
+  double sum = 0;
+  long steps = 0;
+  for (Eigen::Index i = 0; i < rewards.size(); ++i)
+    if (group[i] == g) sum += rewards[i], ++steps;
+  return msg(number(steps ? sum / steps : kNaN), " (", steps, " steps)");
 }
 
 ClusterGateResult gateCluster(const GateConfig& config, const std::string& env,
@@ -83,25 +106,18 @@ ClusterGateResult gateCluster(const GateConfig& config, const std::string& env,
   double own_sum = 0;
   long own_steps = 0;
   for (const world::RolloutEpisode& ep : rollouts) {
-    own_sum += rewardSum(c, ep.states, ep.actions, "rollout");
+    own_sum += sumOf(rewardsOf(c, ep.states, ep.actions, "rollout"));
     own_steps += ep.length();
   }
-  const double pool_mean = rewardSum(c, pool.states, pool.actions, "pool") / pool.states.cols();
+  const Eigen::VectorXf pool_rewards = rewardsOf(c, pool.states, pool.actions, "pool");
   checks.push_back(checkRewardMargin(own_steps > 0 ? own_sum / own_steps : kNaN, own_steps,
-                                     pool_mean, config.reward_margin));
+                                     sumOf(pool_rewards) / pool.states.cols(), config.reward_margin,
+                                     poolRewardBreakdown(pool_rewards, pool)));
   checks.push_back(checkHeldOutAccuracy(c.heldout, config.min_heldout_accuracy));
 
   out.validation.passed =
       std::all_of(checks.begin(), checks.end(), [](const ValidationCheck& v) { return v.passed; });
   return out;
-}
-
-std::string number(double v) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
 }
 
 // Table cells may not hold a raw '|' or a line break.
@@ -161,6 +177,38 @@ PoolTransitions poolTransitions(const data::Pool& pool) {
   PoolTransitions out;
   out.states = Eigen::Map<const Eigen::MatrixXf>(pool.observations.data(), pool.obs_dim, cols);
   out.actions = Eigen::Map<const Eigen::MatrixXf>(pool.actions.data(), pool.act_dim, cols);
+  out.tier.assign(n, data::Tier::kUnknown);
+  for (const data::Episode& e : pool.episodes)
+    for (std::int64_t i = e.start; i < e.start + e.length && i < cols; ++i) out.tier[i] = e.tier;
+  out.in_segment.assign(n, 0);
+  for (const std::int64_t s : pool.segment_starts)
+    for (std::int64_t i = s; i < s + pool.segment_length && i < cols; ++i) out.in_segment[i] = 1;
+  return out;
+}
+
+std::string poolRewardBreakdown(const Eigen::VectorXf& rewards, const PoolTransitions& pool) {
+  const auto n = static_cast<std::size_t>(rewards.size());
+  if (!pool.tier.empty() && pool.tier.size() != n)
+    throw Error(msg("gate: pool: ", pool.tier.size(), " tiers for ", n, " rewards"));
+  if (!pool.in_segment.empty() && pool.in_segment.size() != n)
+    throw Error(msg("gate: pool: ", pool.in_segment.size(), " segment flags for ", n, " rewards"));
+  std::string out;
+  if (!pool.tier.empty()) {
+    out += "pool by tier:";
+    const char* sep = " ";
+    for (const data::Tier t :
+         {data::Tier::kRandom, data::Tier::kMedium, data::Tier::kExpert, data::Tier::kUnknown}) {
+      if (std::find(pool.tier.begin(), pool.tier.end(), t) == pool.tier.end()) continue;
+      out += msg(sep, data::tierName(t), " ", groupMean(rewards, pool.tier, t));
+      sep = ", ";
+    }
+  }
+  if (!pool.in_segment.empty()) {
+    out += out.empty() ? "pool: " : "; ";
+    out += msg("inside labelling segments ", groupMean<std::uint8_t>(rewards, pool.in_segment, 1),
+               ", outside them (never labelled) ",
+               groupMean<std::uint8_t>(rewards, pool.in_segment, 0));
+  }
   return out;
 }
 
@@ -230,13 +278,14 @@ ValidationCheck checkTerminationRate(const std::vector<world::RolloutEpisode>& r
 }
 
 ValidationCheck checkRewardMargin(double own_per_step, long own_steps, double pool_per_step,
-                                  double margin) {
+                                  double margin, const std::string& pool_breakdown) {
   const double value = own_per_step - pool_per_step;
   const bool passed = std::isfinite(value) && value >= margin;
   std::string detail = own_steps > 0 ? msg("learned reward per step: ", number(own_per_step),
                                            " on its own rollouts (", own_steps, " steps) vs ",
                                            number(pool_per_step), " over the pool")
                                      : std::string("no rollout step to score");
+  if (!pool_breakdown.empty()) detail += "; " + pool_breakdown;
   return check(kCheckRewardMargin, margin, std::isfinite(value) ? value : kNaN, passed, detail);
 }
 

@@ -59,10 +59,17 @@ using ClusterRewardFn =
 struct PoolTransitions {
   Eigen::MatrixXf states;   // obs_dim x n
   Eigen::MatrixXf actions;  // act_dim x n
+  // Optional (empty, or one entry per transition): each transition's episode tier, and
+  // whether it lies inside one of the pool's labelling segments. With them the reward_margin
+  // detail breaks the pool mean down by tier and by labelled or never-labelled transitions, so
+  // a reader sees which behaviours lift the mean the policy must beat.
+  std::vector<data::Tier> tier;
+  std::vector<std::uint8_t> in_segment;
 };
 
-// Every transition of a pool (its row-major N x dim arrays are dim x N column-major).
-// Throws prec::Error naming the field when the arrays do not match the pool's dims.
+// Every transition of a pool (its row-major N x dim arrays are dim x N column-major), with
+// its tier and segment membership. Throws prec::Error naming the field when the arrays do not
+// match the pool's dims.
 PoolTransitions poolTransitions(const data::Pool& pool);
 
 struct GateCluster {
@@ -104,8 +111,13 @@ ValidationCheck checkActionsInBounds(const Eigen::MatrixXf& actions,
 ValidationCheck checkRolloutsFinite(const std::vector<world::RolloutEpisode>& rollouts);
 ValidationCheck checkTerminationRate(const std::vector<world::RolloutEpisode>& rollouts,
                                      double max_rate);
+// pool_breakdown: appended to the detail (poolRewardBreakdown's text, or empty).
 ValidationCheck checkRewardMargin(double own_per_step, long own_steps, double pool_per_step,
-                                  double margin);
+                                  double margin, const std::string& pool_breakdown = "");
+// "pool by tier: random 0.02 (20000 steps), ...; inside labelling segments ..., outside ..."
+// for per-transition rewards of `pool`; parts whose per-transition vector is empty are left
+// out. Throws prec::Error when a non-empty vector's size differs from rewards.size().
+std::string poolRewardBreakdown(const Eigen::VectorXf& rewards, const PoolTransitions& pool);
 ValidationCheck checkHeldOutAccuracy(const learning::HeldOutAccuracy& heldout, double min_accuracy);
 
 // One welfare row for the report, computed by the caller (the gate never reads ground truth).

@@ -126,11 +126,7 @@ deploy::GateResult validateStage(Run& run, learning::Encoder& encoder, learning:
                                  const std::vector<int>& served) {
   const auto t0 = std::chrono::steady_clock::now();
   checkCancel(run.cancel, "validation");
-  const data::Pool& pool = run.pool;
-  const auto n = static_cast<Eigen::Index>(pool.size());
-  deploy::PoolTransitions transitions{
-      Eigen::Map<const Eigen::MatrixXf>(pool.observations.data(), pool.obs_dim, n),
-      Eigen::Map<const Eigen::MatrixXf>(pool.actions.data(), pool.act_dim, n)};
+  const deploy::PoolTransitions transitions = deploy::poolTransitions(run.pool);
 
   // One Policy per served cluster, kept alive for the callbacks (act() reuses a workspace).
   std::vector<policy::Policy> policies(run.request.k);
