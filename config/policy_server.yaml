@@ -35,6 +35,11 @@ bundle_queue_size: 2
 # at once (no CPU spent waiting); a closed loop with the sim in lockstep sets about 1 ms, which
 # saves a thread wake-up per step (docs/world.md, "Lockstep").
 observation_poll: 0.0
+# true: answer each observation on the thread that delivers it (the sim's own thread in one
+# nodelet manager, roscpp's network thread between processes), with no observation thread and
+# no wake-up per step; for a sim in lockstep (closed_loop.launch). The policy's act() then runs
+# on that thread, so a free-running sim steps slower by it. Ignores observation_poll.
+observation_inline: false
 # Seconds between /diagnostics updates.
 diagnostics_period: 1.0
 # Upper edges (microseconds) of the observation -> action latency histogram in diagnostics.

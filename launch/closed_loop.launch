@@ -12,6 +12,10 @@
   <!-- s each side busy-polls for the other's message before sleeping: 0 sleeps at once; about
        1 ms saves a thread wake-up per message (two per step) at the price of two busy cores. -->
   <arg name="poll" default="0.0"/>
+  <!-- true: the server answers each observation on the thread that delivers it (the sim's
+       stepping thread in one manager, roscpp's network thread between processes), so a step
+       costs no thread hand-off on the server's side (config/policy_server.yaml). -->
+  <arg name="inline" default="false"/>
   <group ns="sim">
     <node if="$(arg nodelet)" pkg="nodelet" type="nodelet" name="manager" args="manager"
           output="screen" required="true"/>
@@ -41,6 +45,7 @@
     <arg name="observation" value="/sim/observation"/>
     <arg name="action" value="/sim/action"/>
     <arg name="observation_poll" value="$(arg poll)"/>
+    <arg name="observation_inline" value="$(arg inline)"/>
     <arg name="manager" value="$(eval '/sim/manager' if arg('nodelet') else '')"/>
     </include>
   </group>

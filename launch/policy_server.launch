@@ -15,6 +15,8 @@
   <arg name="action" default="action" doc="the sim's action topic"/>
   <arg name="output" default="screen"/>
   <arg name="observation_poll" default="0.0" doc="s to busy-poll for observations before sleeping"/>
+  <arg name="observation_inline" default="false"
+       doc="answer observations on the thread that delivers them (config/policy_server.yaml)"/>
   <group if="$(eval manager == '')">
     <node pkg="prec_server" type="policy_server_node" name="policy_server" output="$(arg output)"
           required="true">
@@ -27,6 +29,7 @@
       <param name="accepted_bundle_dir" value="$(arg accepted_bundle_dir)"/>
       <param name="label_store" value="$(arg label_store)"/>
       <param name="observation_poll" value="$(arg observation_poll)"/>
+      <param name="observation_inline" value="$(arg observation_inline)"/>
     </node>
   </group>
   <group unless="$(eval manager == '')">
@@ -41,6 +44,7 @@
       <param name="accepted_bundle_dir" value="$(arg accepted_bundle_dir)"/>
       <param name="label_store" value="$(arg label_store)"/>
       <param name="observation_poll" value="$(arg observation_poll)"/>
+      <param name="observation_inline" value="$(arg observation_inline)"/>
     </node>
   </group>
 </launch>

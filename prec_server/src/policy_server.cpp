@@ -96,12 +96,14 @@ PolicyServer::PolicyServer(ros::NodeHandle nh, ros::NodeHandle pnh,
   ros::SubscribeOptions obs_options = ros::SubscribeOptions::create<prec_msgs::Observation>(
       "observation", config.observation_queue_size,
       [this](const prec_msgs::Observation::ConstPtr& m) { onObservation(m); }, ros::VoidPtr(),
-      &obs_queue_);
+      config.observation_inline ? static_cast<ros::CallbackQueueInterface*>(&obs_inline_queue_)
+                                : &obs_queue_);
   obs_options.transport_hints = ros::TransportHints().tcpNoDelay();
   obs_sub_ = nh_.subscribe(obs_options);
-  obs_thread_ = std::thread([this] {
-    while (!obs_stop_) ros_queue::callAvailablePolling(obs_queue_, config_.observation_poll, 0.1);
-  });
+  if (!config.observation_inline)
+    obs_thread_ = std::thread([this] {
+      while (!obs_stop_) ros_queue::callAvailablePolling(obs_queue_, config_.observation_poll, 0.1);
+    });
   bundle_sub_ =
       nh_.subscribe("policy_bundle", config.bundle_queue_size, &PolicyServer::onBundle, this);
   assignment_sub_ = nh_.subscribe("cluster_assignment", config.bundle_queue_size,
@@ -121,9 +123,10 @@ PolicyServer::PolicyServer(ros::NodeHandle nh, ros::NodeHandle pnh,
 
 PolicyServer::~PolicyServer() {
   obs_stop_ = true;
-  obs_queue_.disable();  // wakes the observation thread
+  obs_queue_.disable();         // wakes the observation thread
+  obs_inline_queue_.disable();  // no delivering thread runs onObservation after this
   if (obs_thread_.joinable()) obs_thread_.join();
-  obs_sub_.shutdown();  // before obs_queue_ goes
+  obs_sub_.shutdown();  // before the queues go
 }
 
 std::string PolicyServer::tryServe(const std::string& dir, bool persist) {
@@ -414,6 +417,10 @@ void PolicyServer::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("last rejected observation", last_rejected_observation_);
   stat.add("observations without an active policy", idle_observations_);
   stat.add("actions", actions_);
+  stat.add("observations answered", config_.observation_inline ? "inline, on the delivering thread"
+                                                               : "on the observation thread");
+  if (config_.observation_inline)
+    stat.add("observation callbacks not run", obs_inline_queue_.notRun());
   stat.add("latency p50 <= us", latency_.quantileBound(0.5));
   stat.add("latency p99 <= us", latency_.quantileBound(0.99));
   const auto& edges = latency_.edges();

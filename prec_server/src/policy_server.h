@@ -14,6 +14,7 @@
 #include <prec_msgs/PolicyBundle.h>
 #include <prec_msgs/SetActiveUser.h>
 #include <prec_msgs/UserWeights.h>
+#include <prec_ros/inline_callback_queue.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
@@ -111,8 +112,11 @@ class PolicyServer {
   // Observations on their own queue and thread: an action then costs one wake-up, where a
   // nodelet manager's shared queue hands each callback through a dispatcher (two), and a slow
   // bundle load or AssignUser never delays it.
-  // observation_poll > 0 busy-polls that queue first (prec_ros/queue_polling.h).
+  // observation_poll > 0 busy-polls that queue first (prec_ros/queue_polling.h). With
+  // observation_inline the subscription uses obs_inline_queue_ instead and there is no thread:
+  // the delivering thread runs onObservation (prec_ros/inline_callback_queue.h).
   ros::CallbackQueue obs_queue_;
+  ros_queue::InlineCallbackQueue obs_inline_queue_;
   std::atomic<bool> obs_stop_{false};
   std::thread obs_thread_;
 };

@@ -2,7 +2,9 @@
 """The sim and the policy server as nodelets in one manager (launch/closed_loop.launch): once a
 user is active, every lockstep step is driven by a served action, so the sim advances and
 never falls back to a lockstep timeout. Both sides busy-poll (poll:=0.001), so the polling path
-is the one under test here; sim_nodelet.test covers the sleeping one."""
+is the one under test here; sim_nodelet.test covers the sleeping one.
+Private params: ~inline (the server's observation_inline, default false) and ~nodelet (default
+true; false runs the two as processes over TCP)."""
 import os
 import shutil
 import signal
@@ -27,9 +29,12 @@ class PolicyServerNodelet(unittest.TestCase):
         cls.work = tempfile.mkdtemp(prefix='prec_psn_')
         cls.bundle, keys = util.train_bundle(cls.work)
         cls.diag = util.Diagnostics()
+        cls.inline = bool(rospy.get_param('~inline', False))
+        nodelet = bool(rospy.get_param('~nodelet', True))
         cls.launch = subprocess.Popen(
             ['roslaunch', os.path.join(util.ROOT, 'launch', 'closed_loop.launch'),
-             'nodelet:=true', 'poll:=0.001', 'bundle_dir:=' + cls.bundle,
+             'nodelet:=%s' % str(nodelet).lower(), 'poll:=0.001',
+             'inline:=%s' % str(cls.inline).lower(), 'bundle_dir:=' + cls.bundle,
              'public_key:=' + os.path.join(keys, 'prec_signing.pub'), 'pool:=' + util.TINY_POOL,
              'accepted_bundle_dir:=' + os.path.join(cls.work, 'accepted')],
             stdout=subprocess.DEVNULL)
@@ -58,6 +63,10 @@ class PolicyServerNodelet(unittest.TestCase):
         self.assertEqual(last['lockstep timeouts'], first['lockstep timeouts'],
                          'a lockstep step had to use a held action')
         self.assertTrue(self.diag.wait_for(lambda v: int(v.get('actions', '0')) > 100, 10))
+        answered = 'inline' if self.inline else 'observation thread'
+        self.assertTrue(self.diag.wait_for(
+            lambda v: answered in v.get('observations answered', ''), 10),
+            'the server does not report observations answered %s' % answered)
         self.assertEqual(self.diag.values['observations rejected'], '0')
 
 

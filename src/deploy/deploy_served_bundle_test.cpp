@@ -137,7 +137,7 @@ TEST(PolicyServerConfig, RequiresEveryKeyAndChecksRanges) {
   const std::string ok =
       "bundle_dir: ''\npublic_keys: [k.pub]\naccepted_bundle_dir: acc\npool: p.h5\n"
       "label_store: ''\nmin_labels: 3\nsuggest: 5\nobservation_queue_size: 10\nobservation_poll: "
-      "0.0\n"
+      "0.0\nobservation_inline: false\n"
       "action_queue_size: 10\nbundle_queue_size: 2\ndiagnostics_period: 1.0\n"
       "latency_buckets_us: [10, 100]\nmap_frame: world\nmap_scale: 1\nmap_height: 1\n"
       "sphere_diameter: 0.1\n";
@@ -155,6 +155,14 @@ TEST(PolicyServerConfig, RequiresEveryKeyAndChecksRanges) {
       bad("observation_poll: 0.0", "observation_poll: -0.001").find("observation_poll: -0.001"),
       std::string::npos);
   EXPECT_NE(bad("suggest: 5\n", "suggest: 5\nsugest: 1\n").find("sugest"), std::string::npos);
+  EXPECT_NE(
+      bad("observation_inline: false", "observation_inline: maybe").find("observation_inline"),
+      std::string::npos);
+  std::string inline_yaml = ok;
+  inline_yaml.replace(inline_yaml.find("observation_inline: false"), 25,
+                      "observation_inline: true");
+  EXPECT_TRUE(policyServerConfigFrom(Config::parse(inline_yaml, "t").root()).observation_inline);
+  EXPECT_FALSE(policyServerConfigFrom(Config::parse(ok, "t").root()).observation_inline);
 }
 
 }  // namespace

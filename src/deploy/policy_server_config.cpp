@@ -13,6 +13,7 @@ PolicyServerConfig policyServerConfigFrom(const ConfigSection& section) {
   c.suggest = section.get<int>("suggest");
   c.observation_queue_size = section.get<int>("observation_queue_size");
   c.observation_poll = section.get<double>("observation_poll");
+  c.observation_inline = section.get<bool>("observation_inline");
   c.action_queue_size = section.get<int>("action_queue_size");
   c.bundle_queue_size = section.get<int>("bundle_queue_size");
   c.diagnostics_period = section.get<double>("diagnostics_period");

@@ -18,6 +18,9 @@ struct PolicyServerConfig {
   int suggest = 0;                       // next segments suggested when a request asks 0
   int observation_queue_size = 0;
   double observation_poll = 0;  // s the observation thread polls before sleeping
+  // Observations answered on the thread that delivers them (no observation thread); for a
+  // sim in lockstep in the same nodelet manager or process pair (docs/world.md).
+  bool observation_inline = false;
   int action_queue_size = 0;
   int bundle_queue_size = 0;
   double diagnostics_period = 0;           // s
