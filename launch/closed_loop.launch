@@ -14,8 +14,9 @@
   <arg name="poll" default="0.0"/>
   <!-- true: the server answers each observation on the thread that delivers it (the sim's
        stepping thread in one manager, roscpp's network thread between processes), so a step
-       costs no thread hand-off on the server's side (config/policy_server.yaml). -->
-  <arg name="inline" default="false"/>
+       costs no thread hand-off on the server's side (config/policy_server.yaml). The default:
+       it measured faster (README, "Benchmarks"); false serves them on the observation thread. -->
+  <arg name="inline" default="true"/>
   <group ns="sim">
     <node if="$(arg nodelet)" pkg="nodelet" type="nodelet" name="manager" args="manager"
           output="screen" required="true"/>
