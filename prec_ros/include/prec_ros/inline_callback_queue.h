@@ -23,7 +23,7 @@ class InlineCallbackQueue : public ros::CallbackQueueInterface {
     // concurrently with itself, so its subscription queue never answers TryAgain.
     std::lock_guard<std::mutex> lock(mutex_);
     if (disabled_) return;
-    if (callback->ready() && callback->call() != ros::CallbackInterface::Success) ++not_run_;
+    if (!callback->ready() || callback->call() != ros::CallbackInterface::Success) ++not_run_;
   }
   void removeByID(uint64_t /*owner_id*/) override {}
 
