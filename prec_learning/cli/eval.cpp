@@ -22,9 +22,11 @@ namespace {
 
 const char* kUsage =
     "usage: prec eval welfare RUN_DIR --truth LABELS.h5 [--seed 0] [--config FILE]\n"
-    "          [--config-dir DIR] [--out RUN_DIR/welfare.md]\n"
+    "          [--config-dir DIR] [--out RUN_DIR/welfare.md] [--withheld]\n"
     "  rolls out every served policy of RUN_DIR/bundle and scores each scripted user of\n"
     "  LABELS.h5 (its ground_truth/w) under the policy serving them\n"
+    "  --withheld    also roll out each withheld cluster's policy (RUN_DIR/iql/policy_<k>.bin)\n"
+    "                and report what its users would have got (counterfactual, apart)\n"
     "usage: prec eval clustering [--envs all|hopper,...] [--dists all|three_groups,...]\n"
     "          [--k 2,3,5] [--seeds 0,1,2] [--methods all|PREC,...] [--config FILE]\n"
     "          [--config-dir DIR] [--pools PATTERN] [--noise 0] [--heldout-share 0]\n"
@@ -65,7 +67,7 @@ std::vector<T> numbers(const std::string& flag, const std::string& s) {
 
 // `prec eval welfare RUN --truth LABELS`: what each scripted user gets from the run's bundle.
 int runWelfare(const std::vector<std::string>& args) {
-  const Flags f(args, 2, {"truth", "config", "config-dir", "seed", "out"});
+  const Flags f(args, 2, {"truth", "config", "config-dir", "seed", "out", "withheld"});
   if (f.positional().size() != 1) {
     std::fputs(kUsage, stderr);
     return 2;
@@ -77,15 +79,28 @@ int runWelfare(const std::vector<std::string>& args) {
   const eval::EvalConfig ec = eval::evalConfigFrom(paper.section("eval"));
   const auto seed = static_cast<std::uint64_t>(f.getInt("seed", 0));
   const std::string out = f.get("out", run_dir + "/welfare.md");
+  const bool withheld = f.has("withheld");
   f.rejectUnknown();
   const std::string bundle = run_dir + "/bundle";
-  const std::string env =
-      deploy::manifestFromJson(pipeline::readText(bundle + "/" + deploy::kManifestFileName)).env;
+  const deploy::Manifest manifest =
+      deploy::manifestFromJson(pipeline::readText(bundle + "/" + deploy::kManifestFileName));
+  const std::string env = manifest.env;
+  std::map<int, std::string> withheld_policies;
+  if (withheld)
+    for (const deploy::ClusterManifest& c : manifest.clusters) {
+      if (!c.withheld) continue;
+      const std::string file = pipeline::RunDir(run_dir).policy(c.index).string();
+      if (!std::filesystem::exists(file))
+        throw Error(msg("--withheld: cluster ", c.index, "'s policy ", file, " is missing"));
+      withheld_policies[c.index] = file;
+    }
   const users::DescriptorConfig desc = users::descriptorConfig(
       users::descriptorsConfigFrom(Config::load(dir + "/descriptors.yaml").section("descriptors")),
       env);
-  const eval::RunWelfare w = eval::evaluateRunWelfare(bundle, truth, ec, desc, seed);
+  const eval::RunWelfare w =
+      eval::evaluateRunWelfare(bundle, truth, ec, desc, seed, withheld_policies);
   std::string command = "prec eval welfare " + run_dir + " --truth " + truth;
+  if (withheld) command += " --withheld";
   const std::string md = eval::welfareMarkdown(w, command);
   std::fputs(md.c_str(), stdout);
   std::ofstream(out) << md;

@@ -1,5 +1,6 @@
 #include "eval/run_welfare.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -16,6 +17,15 @@ namespace prec::eval {
 namespace fs = std::filesystem;
 
 namespace {
+// E[phi] of the policy in `file`, rolled out in `env` with the evaluation's seeds.
+ExpectedDescriptors descriptorsOf(const std::string& file, const std::string& env,
+                                  const EvalConfig& config,
+                                  const users::DescriptorConfig& descriptors, std::uint64_t seed) {
+  policy::Policy p = policy::Policy::load(file);
+  return policyDescriptors(
+      env, [&p](const float* obs, float* act) { p.act(obs, act); }, config, descriptors, seed);
+}
+
 std::string readFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(msg("welfare: cannot read ", path.string()));
@@ -27,7 +37,8 @@ std::string readFile(const fs::path& path) {
 
 RunWelfare evaluateRunWelfare(const std::string& bundle_dir, const std::string& truth_path,
                               const EvalConfig& config, const users::DescriptorConfig& descriptors,
-                              std::uint64_t seed) {
+                              std::uint64_t seed,
+                              const std::map<int, std::string>& withheld_policies) {
   const deploy::Manifest m =
       deploy::manifestFromJson(readFile(fs::path(bundle_dir) / deploy::kManifestFileName));
   RunWelfare out;
@@ -42,11 +53,19 @@ RunWelfare evaluateRunWelfare(const std::string& bundle_dir, const std::string& 
       for (const std::string& u : c.users) withheld_cluster[u] = c.index;
     }
     if (!c.served()) continue;
-    policy::Policy p = policy::Policy::load((fs::path(bundle_dir) / c.policy->file).string());
-    out.phi.push_back(policyDescriptors(
-        m.env, [&p](const float* obs, float* act) { p.act(obs, act); }, config, descriptors, seed));
+    out.phi.push_back(descriptorsOf((fs::path(bundle_dir) / c.policy->file).string(), m.env, config,
+                                    descriptors, seed));
     for (const std::string& u : c.users) served_index[u] = static_cast<int>(out.served.size());
     out.served.push_back(c.index);
+  }
+  std::map<int, int> withheld_index;  // withheld cluster -> index into out.withheld_phi
+  for (const auto& [cluster, file] : withheld_policies) {
+    if (std::find(out.withheld.begin(), out.withheld.end(), cluster) == out.withheld.end())
+      throw Error(msg("welfare: cluster ", cluster, " of ", bundle_dir,
+                      " is not withheld; only a withheld cluster has a counterfactual policy"));
+    withheld_index[cluster] = static_cast<int>(out.withheld_phi.size());
+    out.withheld_phi.push_back(descriptorsOf(file, m.env, config, descriptors, seed));
+    out.withheld_evaluated.push_back(cluster);
   }
   const data::LabelSet labels = data::loadLabels(truth_path);
   const data::GroundTruth truth = data::loadGroundTruth(truth_path);
@@ -80,6 +99,26 @@ RunWelfare evaluateRunWelfare(const std::string& bundle_dir, const std::string& 
     out.served_welfare = welfare(u, config.egalitarian_fraction);
   }
   out.welfare = welfare(out.utilities, config.egalitarian_fraction);
+
+  if (!withheld_index.empty()) {
+    std::vector<Eigen::Vector3d> withheld_phis;
+    for (const ExpectedDescriptors& e : out.withheld_phi) withheld_phis.push_back(e.phi);
+    std::vector<int> policy_of, rows;
+    for (std::size_t i = 0; i < labels.user_ids.size(); ++i) {
+      const auto it = withheld_index.find(out.cluster_of_user[i]);
+      if (served_index.count(labels.user_ids[i]) || it == withheld_index.end()) continue;
+      policy_of.push_back(it->second);
+      rows.push_back(static_cast<int>(i));
+    }
+    out.withheld_users = static_cast<int>(rows.size());
+    if (!rows.empty()) {
+      Eigen::MatrixXd w(static_cast<Eigen::Index>(rows.size()), truth.w.cols());
+      for (std::size_t j = 0; j < rows.size(); ++j)
+        w.row(static_cast<Eigen::Index>(j)) = truth.w.row(rows[j]);
+      out.withheld_welfare =
+          welfare(userUtilities(withheld_phis, policy_of, w), config.egalitarian_fraction);
+    }
+  }
   return out;
 }
 
@@ -100,7 +139,15 @@ std::string welfareMarkdown(const RunWelfare& w, const std::string& command) {
   for (int c : w.withheld) {
     int users = 0;
     for (int cu : w.cluster_of_user) users += cu == c;
-    o << "| " << c << " (withheld: failed the gate) | " << users << " | - | - | - | - |\n";
+    const auto at = std::find(w.withheld_evaluated.begin(), w.withheld_evaluated.end(), c);
+    if (at == w.withheld_evaluated.end()) {
+      o << "| " << c << " (withheld: failed the gate) | " << users << " | - | - | - | - |\n";
+      continue;
+    }
+    const ExpectedDescriptors& e = w.withheld_phi[at - w.withheld_evaluated.begin()];
+    o << "| " << c << " (withheld: failed the gate; its policy rolled out, not served) | " << users
+      << " | " << e.phi(0) << " | " << e.phi(1) << " | " << e.phi(2) << " | " << e.described << "/"
+      << e.slots << " |\n";
   }
   o << "\n| users | utilitarian | egalitarian | Nash |\n|---|---|---|---|\n";
   o << "| all " << w.user_ids.size() << " (worst " << w.welfare.worst_off << ")"
@@ -110,6 +157,11 @@ std::string welfareMarkdown(const RunWelfare& w, const std::string& command) {
     o << "| the " << w.served_users << " served (worst " << w.served_welfare.worst_off << ") | "
       << w.served_welfare.utilitarian << " | " << w.served_welfare.egalitarian << " | "
       << w.served_welfare.nash << " |\n";
+  if (w.withheld_users > 0)
+    o << "| the " << w.withheld_users << " withheld, had their cluster's policy served them (worst "
+      << w.withheld_welfare.worst_off << "; not in the rows above) | "
+      << w.withheld_welfare.utilitarian << " | " << w.withheld_welfare.egalitarian << " | "
+      << w.withheld_welfare.nash << " |\n";
   o << "\n";
   if (!command.empty()) o << "Made by `" << command << "`.\n";
   return o.str();
