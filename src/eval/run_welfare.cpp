@@ -26,6 +26,22 @@ ExpectedDescriptors descriptorsOf(const std::string& file, const std::string& en
       env, [&p](const float* obs, float* act) { p.act(obs, act); }, config, descriptors, seed);
 }
 
+std::vector<Eigen::Vector3d> phisOf(const std::vector<ExpectedDescriptors>& descriptors) {
+  std::vector<Eigen::Vector3d> out;
+  for (const ExpectedDescriptors& e : descriptors) out.push_back(e.phi);
+  return out;
+}
+
+// u_i = w_i . E[phi] for the truth file's users `rows`, user rows[j] under phis[policy_of[j]].
+Eigen::VectorXd utilitiesOf(const std::vector<Eigen::Vector3d>& phis,
+                            const std::vector<int>& policy_of, const std::vector<int>& rows,
+                            const Eigen::MatrixXd& w) {
+  Eigen::MatrixXd picked(static_cast<Eigen::Index>(rows.size()), w.cols());
+  for (std::size_t j = 0; j < rows.size(); ++j)
+    picked.row(static_cast<Eigen::Index>(j)) = w.row(rows[j]);
+  return userUtilities(phis, policy_of, picked);
+}
+
 std::string readFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(msg("welfare: cannot read ", path.string()));
@@ -69,8 +85,6 @@ RunWelfare evaluateRunWelfare(const std::string& bundle_dir, const std::string& 
   }
   const data::LabelSet labels = data::loadLabels(truth_path);
   const data::GroundTruth truth = data::loadGroundTruth(truth_path);
-  std::vector<Eigen::Vector3d> phis;
-  for (const ExpectedDescriptors& e : out.phi) phis.push_back(e.phi);
   std::vector<int> policy_of_served, served_rows;
   for (std::size_t i = 0; i < labels.user_ids.size(); ++i) {
     const std::string& u = labels.user_ids[i];
@@ -90,35 +104,27 @@ RunWelfare evaluateRunWelfare(const std::string& bundle_dir, const std::string& 
   out.served_users = static_cast<int>(served_rows.size());
   out.utilities = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(labels.user_ids.size()));
   if (!served_rows.empty()) {
-    Eigen::MatrixXd served_w(static_cast<Eigen::Index>(served_rows.size()), truth.w.cols());
-    for (std::size_t j = 0; j < served_rows.size(); ++j)
-      served_w.row(static_cast<Eigen::Index>(j)) = truth.w.row(served_rows[j]);
-    const Eigen::VectorXd u = userUtilities(phis, policy_of_served, served_w);
+    const Eigen::VectorXd u = utilitiesOf(phisOf(out.phi), policy_of_served, served_rows, truth.w);
     for (std::size_t j = 0; j < served_rows.size(); ++j)
       out.utilities[served_rows[j]] = u[static_cast<Eigen::Index>(j)];
     out.served_welfare = welfare(u, config.egalitarian_fraction);
   }
   out.welfare = welfare(out.utilities, config.egalitarian_fraction);
 
-  if (!withheld_index.empty()) {
-    std::vector<Eigen::Vector3d> withheld_phis;
-    for (const ExpectedDescriptors& e : out.withheld_phi) withheld_phis.push_back(e.phi);
-    std::vector<int> policy_of, rows;
-    for (std::size_t i = 0; i < labels.user_ids.size(); ++i) {
-      const auto it = withheld_index.find(out.cluster_of_user[i]);
-      if (served_index.count(labels.user_ids[i]) || it == withheld_index.end()) continue;
-      policy_of.push_back(it->second);
-      rows.push_back(static_cast<int>(i));
-    }
-    out.withheld_users = static_cast<int>(rows.size());
-    if (!rows.empty()) {
-      Eigen::MatrixXd w(static_cast<Eigen::Index>(rows.size()), truth.w.cols());
-      for (std::size_t j = 0; j < rows.size(); ++j)
-        w.row(static_cast<Eigen::Index>(j)) = truth.w.row(rows[j]);
-      out.withheld_welfare =
-          welfare(userUtilities(withheld_phis, policy_of, w), config.egalitarian_fraction);
-    }
+  // A user's cluster is served or withheld, never both (checkManifest), so the users of an
+  // evaluated withheld cluster are exactly the rows below.
+  std::vector<int> policy_of_withheld, withheld_rows;
+  for (std::size_t i = 0; i < labels.user_ids.size(); ++i) {
+    const auto it = withheld_index.find(out.cluster_of_user[i]);
+    if (it == withheld_index.end()) continue;
+    policy_of_withheld.push_back(it->second);
+    withheld_rows.push_back(static_cast<int>(i));
   }
+  out.withheld_users = static_cast<int>(withheld_rows.size());
+  if (!withheld_rows.empty())
+    out.withheld_welfare =
+        welfare(utilitiesOf(phisOf(out.withheld_phi), policy_of_withheld, withheld_rows, truth.w),
+                config.egalitarian_fraction);
   return out;
 }
 
