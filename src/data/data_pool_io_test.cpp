@@ -100,6 +100,43 @@ TEST(Pool, AppendOffsetsEpisodesAndRebuildsSegments) {
   EXPECT_THROW(a.append(c), Error);
 }
 
+TEST(Pool, AppendRefusesAnotherSegmentLength) {
+  Pool a = makePool({12});
+  Pool b = makePool({10});
+  b.segment_length = 4;
+  try {
+    a.append(b);
+    FAIL() << "appended a pool cut into 4-step segments to one of 5";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("segment_length 4"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(a.size(), 12u);  // left as it was
+}
+
+TEST(Pool, MergeKeepsEveryPartAndNamesItsSources) {
+  Pool a = makePool({12});
+  Pool b = makePool({6, 5});
+  b.generator = R"({"kind":"slow"})";
+  const Pool m = mergePools({a, b}, {"a.h5", "b.h5"});
+  EXPECT_EQ(m.size(), a.size() + b.size());
+  EXPECT_EQ(m.segment_starts, (std::vector<std::int64_t>{0, 5, 12, 18}));
+  EXPECT_EQ(m.seed, a.seed);
+  EXPECT_EQ(m.generator,
+            R"({"merged":[{"generator":{"kind":"test"},"source":"a.h5"},)"
+            R"({"generator":{"kind":"slow"},"source":"b.h5"}]})");
+  EXPECT_NO_THROW(m.validate());
+  Pool c = makePool({5});
+  c.env = "walker2d";
+  try {
+    mergePools({a, c}, {"a.h5", "c.h5"});
+    FAIL() << "merged a walker2d pool into a hopper pool";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("c.h5"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(mergePools({}, {}), Error);
+  EXPECT_THROW(mergePools({a}, {}), Error);
+}
+
 TEST(Pool, EpisodesFromFlagsSplitOnTerminalsAndTimeouts) {
   std::vector<float> r = {1, 1, 1, 2, 2, 3};
   auto eps = episodesFromFlags(r, {0, 0, 1, 0, 0, 0}, {0, 0, 0, 0, 1, 0}, Tier::kMedium);

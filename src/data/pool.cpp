@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <memory>
 
+#include <nlohmann/json.hpp>
+
 #include "data/h5file.h"
 #include "prec_code_version.h"  // generated at build time (src/cmake/code_version.cmake)
 #include "util/error.h"
@@ -44,6 +46,11 @@ void Pool::append(const Pool& other) {
       other.nv != nv)
     throw Error(msg("pool append: env/dims ", other.env, " ", other.obs_dim, "/", other.act_dim,
                     " do not match ", env, " ", obs_dim, "/", act_dim));
+  // The segment index is rebuilt with this pool's length: another length would re-cut the
+  // other pool's segments without a word.
+  if (other.segment_length != segment_length)
+    throw Error(msg("pool append: segment_length ", other.segment_length, " does not match ",
+                    segment_length));
   auto offset = static_cast<std::int64_t>(size());
   auto cat = [](auto& a, const auto& b) { a.insert(a.end(), b.begin(), b.end()); };
   cat(observations, other.observations);
@@ -59,6 +66,28 @@ void Pool::append(const Pool& other) {
     episodes.push_back(e);
   }
   rebuildSegments();
+}
+
+Pool mergePools(const std::vector<Pool>& parts, const std::vector<std::string>& sources) {
+  if (parts.empty()) throw Error("pool merge: no pool to merge");
+  if (sources.size() != parts.size())
+    throw Error(msg("pool merge: ", sources.size(), " source names for ", parts.size(), " pools"));
+  Pool merged = parts.front();
+  nlohmann::json generators = nlohmann::json::array();
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (i > 0) {
+      try {
+        merged.append(parts[i]);
+      } catch (const Error& e) {
+        throw Error(msg("pool merge: ", sources[i], ": ", e.what()));
+      }
+    }
+    nlohmann::json g = nlohmann::json::parse(parts[i].generator, nullptr, false);
+    if (g.is_discarded()) g = parts[i].generator;  // keep an unparsable string as it is
+    generators.push_back({{"source", sources[i]}, {"generator", g}});
+  }
+  merged.generator = nlohmann::json{{"merged", generators}}.dump();
+  return merged;
 }
 
 void Pool::rebuildSegments() {

@@ -48,8 +48,8 @@ struct Pool {
   const float* obs(std::size_t i) const { return observations.data() + i * obs_dim; }
   const float* act(std::size_t i) const { return actions.data() + i * act_dim; }
 
-  // Appends every transition of `other` (same env and dims) with its episodes, then
-  // rebuilds the segment index. Used to merge per-tier generation results.
+  // Appends every transition of `other` (same env, dims and segment_length) with its
+  // episodes, then rebuilds the segment index. Used to merge per-tier generation results.
   void append(const Pool& other);
   // Non-overlapping segment_length windows inside each episode; a tail shorter than
   // segment_length is dropped, so no segment crosses an episode end.
@@ -67,6 +67,12 @@ std::vector<Episode> episodesFromFlags(const std::vector<float>& rewards,
 // "git describe --always --dirty" of the source tree when the library was built (stamped at
 // build time), or "unknown" when it was built outside a checkout.
 std::string codeVersion();
+
+// The pools one after another (Pool::append), as one pool: the first's seed and code version,
+// and a generator JSON {"merged": [each part's generator, with its "source" name]}. `sources`
+// names each part (e.g. its file) and must be as long as `parts`. Throws prec::Error naming the
+// part whose env, dims or segment_length differ from the first's, or when parts is empty.
+Pool mergePools(const std::vector<Pool>& parts, const std::vector<std::string>& sources);
 
 void savePool(const Pool& pool, const std::string& path, int gzip = 4);
 // Checks every key, shape and the episode/segment index; errors name the file and key.
