@@ -53,6 +53,9 @@ class Flags {
 // exists, else the installed <prefix>/share/prec/config. Data paths default to the project
 // directory above it (data/pools/{env}.h5), so a checkout and an installation read alike.
 std::string configDir(const Flags& f);
+
+// "a,b,,c" -> {"a", "b", "c"}: a flag's comma-separated list, empty items dropped.
+std::vector<std::string> splitList(const std::string& text);
 std::string projectDir(const std::string& config_dir);
 // --<flag> FILE when given, else <configDir>/<name>.
 std::string configFile(const Flags& f, const std::string& flag, const std::string& name);

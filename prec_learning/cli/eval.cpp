@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "command.h"
 #include "deploy/bundle.h"
@@ -41,18 +40,10 @@ const char* kUsage =
     "                clusters, the seed's protocol; runs of another share go in another --out)\n"
     "  finished runs (JSON under OUT/runs/) are read back, not redone\n";
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 template <typename T>
 std::vector<T> numbers(const std::string& flag, const std::string& s) {
   std::vector<T> out;
-  for (const std::string& item : split(s)) {
+  for (const std::string& item : splitList(s)) {
     try {
       std::size_t used = 0;
       const long long v = std::stoll(item, &used);
@@ -119,13 +110,13 @@ int runEval(const std::vector<std::string>& args) {
                  "heldout-share", "out"});
   eval::ClusteringExperimentConfig spec;
   const std::string envs = f.get("envs", "all");
-  spec.envs = envs == "all" ? robots::robotNames() : split(envs);
+  spec.envs = envs == "all" ? robots::robotNames() : splitList(envs);
   const std::string dists = f.get("dists", "all");
-  spec.dists = dists == "all" ? users::distNames() : split(dists);
+  spec.dists = dists == "all" ? users::distNames() : splitList(dists);
   spec.ks = numbers<int>("k", f.get("k", "2,3,5"));
   spec.seeds = numbers<std::uint64_t>("seeds", f.get("seeds", "0,1,2"));
   const std::string methods = f.get("methods", "all");
-  spec.methods = methods == "all" ? learning::clusteringMethodNames() : split(methods);
+  spec.methods = methods == "all" ? learning::clusteringMethodNames() : splitList(methods);
   const std::string dir = configDir(f);
   spec.config = Config::load(configFile(f, "config", "paper.yaml"));
   spec.descriptors = Config::load(dir + "/descriptors.yaml");

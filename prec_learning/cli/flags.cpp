@@ -93,6 +93,19 @@ void Flags::rejectUnknown() const {
     if (!asked_.count(key)) throw Error(msg("unknown flag --", key, " (value '", value, "')"));
 }
 
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const auto comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    if (!item.empty()) out.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
 std::string configDir(const Flags& f) {
   if (f.has("config-dir")) {
     const std::string dir = f.get("config-dir", "");

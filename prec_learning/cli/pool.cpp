@@ -4,7 +4,7 @@
 //   import     convert a D4RL or Minari HDF5 file into a pool file
 //   describe   size, tier and return statistics, and the descriptor-spread check
 //   probe      run a few full episodes of one tier's behaviour (planner tuning)
-//   merge      several pool files of one robot, one after another, into one
+//   merge      pool files of one robot, one after another, into one (optionally some tiers)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -33,7 +33,7 @@ const char* kUsage =
     "                          [--tier random|medium|expert|unknown] [--segment-length N]\n"
     "                          [--config FILE] [--config-dir DIR]\n"
     "       prec pool describe FILE [--no-spread] [--config-dir DIR]\n"
-    "       prec pool merge FILE FILE... --out FILE [--gzip N]\n"
+    "       prec pool merge FILE [FILE...] --out FILE [--tiers expert,medium] [--gzip N]\n"
     "       prec pool probe --env E [--tier expert] [--episodes 1] [--steps 1000] [--seed 0]\n"
     "                          [--threads N] [--config FILE] [--config-dir DIR]\n"
     "  --config: the generators (default DIR/pools.yaml, DIR = ./config or the installed\n"
@@ -86,16 +86,32 @@ int import(const Flags& f) {
   return 0;
 }
 
+// Several inputs are concatenated; --tiers then keeps only those tiers' episodes, so one input
+// with --tiers is a tier filter.
 int merge(const Flags& f) {
   const std::vector<std::string>& inputs = f.positional();
-  if (inputs.size() < 2)
-    throw Error(msg("pool merge: expected at least two input FILEs, got ", inputs.size()));
+  const bool filter = f.has("tiers");
+  if (inputs.empty() || (inputs.size() < 2 && !filter))
+    throw Error(msg("pool merge: expected two or more input FILEs (or one with --tiers), got ",
+                    inputs.size()));
   std::vector<data::Pool> parts;
   for (const std::string& path : inputs) parts.push_back(data::loadPool(path));
-  const data::Pool pool = data::mergePools(parts, inputs);
+  data::Pool pool = data::mergePools(parts, inputs);
+  if (filter) {
+    std::vector<data::Tier> tiers;
+    for (const std::string& name : splitList(f.get("tiers", ""))) {
+      try {
+        tiers.push_back(data::parseTier(name));
+      } catch (const Error& e) {
+        throw Error(msg("flag --tiers: ", e.what()));
+      }
+    }
+    if (tiers.empty()) throw Error("flag --tiers: empty list");
+    pool = data::selectTiers(pool, tiers);
+  }
   const std::string out = f.require("out");
   data::savePool(pool, out, static_cast<int>(f.getInt("gzip", 4)));
-  std::printf("wrote %s: %s, %zu transitions, %zu episodes, %zu segments from %zu pools\n",
+  std::printf("wrote %s: %s, %zu transitions, %zu episodes, %zu segments from %zu input file(s)\n",
               out.c_str(), pool.env.c_str(), pool.size(), pool.episodes.size(),
               pool.segment_starts.size(), parts.size());
   return 0;
@@ -199,7 +215,7 @@ int runPool(const std::vector<std::string>& args) {
     return import(
         Flags(args, 2, {"format", "out", "env", "tier", "segment-length", "config", "config-dir"}));
   if (sub == "describe") return describe(Flags(args, 2, {"no-spread", "config-dir"}));
-  if (sub == "merge") return merge(Flags(args, 2, {"out", "gzip"}));
+  if (sub == "merge") return merge(Flags(args, 2, {"out", "tiers", "gzip"}));
   if (sub == "probe")
     return probe(Flags(
         args, 2, {"env", "tier", "episodes", "steps", "seed", "threads", "config", "config-dir"}));

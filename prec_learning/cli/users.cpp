@@ -65,19 +65,6 @@ std::string poolPath(const std::string& pattern, const std::string& env) {
   return p.replace(at, 5, env);
 }
 
-std::vector<std::string> splitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const auto comma = text.find(',', start);
-    const std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
-    if (!item.empty()) out.push_back(item);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
 int noiseFlag(const Flags& f) {
   const long long n = f.getInt("noise", 0);
   if (n < 0 || n > 2) throw Error(msg("flag --noise: ", n, " is not one of 0, 1, 2"));

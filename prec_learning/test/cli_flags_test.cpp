@@ -86,12 +86,19 @@ std::pair<int, std::string> runPrec(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
+TEST(CliFlags, SplitListDropsEmptyItems) {
+  EXPECT_EQ(splitList("a,b,,c"), (std::vector<std::string>{"a", "b", "c"}));
+  EXPECT_EQ(splitList(",x,"), (std::vector<std::string>{"x"}));
+  EXPECT_TRUE(splitList("").empty());
+}
+
 TEST(CliFlags, EverySubcommandRejectsAMistypedFlagBeforeWorking) {
   // Each with the flags it requires, so only the typo is wrong.
   for (const char* sub :
        {"eval clustering", "pool generate --env hopper --out /nonexistent/x.h5",
         "pool import --format d4rl in.h5 --out x.h5", "pool describe x.h5",
-        "pool probe --env hopper", "prior train --env hopper --out x.yaml", "prior eval x.yaml",
+        "pool probe --env hopper", "pool merge a.h5 b.h5 --out x.h5",
+        "prior train --env hopper --out x.yaml", "prior eval x.yaml",
         "spr train --pool x.h5 --out x.bin", "users sample --pool x.h5 --out x.h5",
         "users sample-all --pools d --out d", "users noise-rates --pools d",
         "users describe --pool x.h5", "users calibrate --pool x.h5",

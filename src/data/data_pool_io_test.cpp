@@ -121,9 +121,8 @@ TEST(Pool, MergeKeepsEveryPartAndNamesItsSources) {
   EXPECT_EQ(m.size(), a.size() + b.size());
   EXPECT_EQ(m.segment_starts, (std::vector<std::int64_t>{0, 5, 12, 18}));
   EXPECT_EQ(m.seed, a.seed);
-  EXPECT_EQ(m.generator,
-            R"({"merged":[{"generator":{"kind":"test"},"source":"a.h5"},)"
-            R"({"generator":{"kind":"slow"},"source":"b.h5"}]})");
+  EXPECT_EQ(m.generator, R"({"merged":[{"generator":{"kind":"test"},"source":"a.h5"},)"
+                         R"({"generator":{"kind":"slow"},"source":"b.h5"}]})");
   EXPECT_NO_THROW(m.validate());
   Pool c = makePool({5});
   c.env = "walker2d";
@@ -135,6 +134,28 @@ TEST(Pool, MergeKeepsEveryPartAndNamesItsSources) {
   }
   EXPECT_THROW(mergePools({}, {}), Error);
   EXPECT_THROW(mergePools({a}, {}), Error);
+}
+
+TEST(Pool, SelectTiersKeepsThoseEpisodesWithTheirTransitions) {
+  Pool p = makePool({12, 6, 7, 5});  // tiers random, medium, expert, random
+  const Pool r = selectTiers(p, {Tier::kRandom});
+  ASSERT_EQ(r.episodes.size(), 2u);
+  EXPECT_EQ(r.size(), 17u);
+  EXPECT_EQ(r.episodes[1].start, 12);
+  EXPECT_EQ(r.episodes[1].length, 5);
+  // The second kept episode is p's fourth (start 25): its rows moved as a block.
+  EXPECT_EQ(r.observations[12 * 2], p.observations[25 * 2]);
+  EXPECT_EQ(r.next_observations[16 * 2 + 1], p.next_observations[29 * 2 + 1]);
+  EXPECT_EQ(r.actions[12], p.actions[25]);
+  EXPECT_EQ(r.qpos[16], p.qpos[29]);
+  EXPECT_EQ(r.terminals[16], p.terminals[29]);
+  EXPECT_EQ(r.segment_starts, (std::vector<std::int64_t>{0, 5, 12}));
+  EXPECT_EQ(r.generator, R"({"of":{"kind":"test"},"tiers":["random"]})");
+  EXPECT_NO_THROW(r.validate());
+  const Pool me = selectTiers(p, {Tier::kExpert, Tier::kMedium});
+  EXPECT_EQ(me.size(), 13u);
+  EXPECT_EQ(me.episodes[0].tier, Tier::kMedium);  // pool order, not the list's
+  EXPECT_THROW(selectTiers(p, {Tier::kUnknown}), Error);
 }
 
 TEST(Pool, EpisodesFromFlagsSplitOnTerminalsAndTimeouts) {

@@ -90,6 +90,45 @@ Pool mergePools(const std::vector<Pool>& parts, const std::vector<std::string>& 
   return merged;
 }
 
+Pool selectTiers(const Pool& pool, const std::vector<Tier>& tiers) {
+  Pool out;
+  out.env = pool.env;
+  out.obs_dim = pool.obs_dim;
+  out.act_dim = pool.act_dim;
+  out.nq = pool.nq;
+  out.nv = pool.nv;
+  out.segment_length = pool.segment_length;
+  out.seed = pool.seed;
+  out.code_version = pool.code_version;
+  auto copyRows = [](auto& to, const auto& from, std::int64_t start, std::int64_t rows, int dim) {
+    if (dim == 0) return;
+    to.insert(to.end(), from.begin() + start * dim, from.begin() + (start + rows) * dim);
+  };
+  nlohmann::json names = nlohmann::json::array();
+  for (Tier t : tiers) names.push_back(tierName(t));
+  for (const Episode& e : pool.episodes) {
+    if (std::find(tiers.begin(), tiers.end(), e.tier) == tiers.end()) continue;
+    Episode kept = e;
+    kept.start = static_cast<std::int64_t>(out.size());
+    copyRows(out.observations, pool.observations, e.start, e.length, pool.obs_dim);
+    copyRows(out.next_observations, pool.next_observations, e.start, e.length, pool.obs_dim);
+    copyRows(out.actions, pool.actions, e.start, e.length, pool.act_dim);
+    copyRows(out.rewards, pool.rewards, e.start, e.length, 1);
+    copyRows(out.terminals, pool.terminals, e.start, e.length, 1);
+    copyRows(out.timeouts, pool.timeouts, e.start, e.length, 1);
+    copyRows(out.qpos, pool.qpos, e.start, e.length, pool.nq);
+    copyRows(out.qvel, pool.qvel, e.start, e.length, pool.nv);
+    out.episodes.push_back(kept);
+  }
+  if (out.episodes.empty())
+    throw Error(msg("pool select: no episode of the tiers ", names.dump(), " in the pool"));
+  nlohmann::json of = nlohmann::json::parse(pool.generator, nullptr, false);
+  if (of.is_discarded()) of = pool.generator;
+  out.generator = nlohmann::json{{"tiers", names}, {"of", of}}.dump();
+  out.rebuildSegments();
+  return out;
+}
+
 void Pool::rebuildSegments() {
   if (segment_length <= 0) throw Error(msg("segment_length ", segment_length, " is not positive"));
   segment_starts.clear();
@@ -160,7 +199,9 @@ std::vector<Episode> episodesFromFlags(const std::vector<float>& rewards,
   return out;
 }
 
-std::string codeVersion() { return PREC_CODE_VERSION; }
+std::string codeVersion() {
+  return PREC_CODE_VERSION;
+}
 
 void savePool(const Pool& pool, const std::string& path, int gzip) {
   pool.validate();

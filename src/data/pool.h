@@ -74,6 +74,11 @@ std::string codeVersion();
 // part whose env, dims or segment_length differ from the first's, or when parts is empty.
 Pool mergePools(const std::vector<Pool>& parts, const std::vector<std::string>& sources);
 
+// The episodes of `pool` whose tier is in `tiers`, in their order, with their transitions, as a
+// pool of its own (segments rebuilt; generator {"tiers": [...], "of": the pool's generator}).
+// Throws prec::Error when no episode is of those tiers.
+Pool selectTiers(const Pool& pool, const std::vector<Tier>& tiers);
+
 void savePool(const Pool& pool, const std::string& path, int gzip = 4);
 // Checks every key, shape and the episode/segment index; errors name the file and key.
 Pool loadPool(const std::string& path);
