@@ -245,6 +245,34 @@ TEST_F(Gate, ReportShowsEveryCheckUsersAndWelfare) {
   EXPECT_THROW(writeValidationReport("/nonexistent-dir/report.md", tinyGate(), r), Error);
 }
 
+// Policy 0 acts (0.1, 0, 0), policy 1 (0.3, 0, 0.2), the pool (0.05, 0, 0); cluster 2 has none.
+TEST_F(Gate, ActionDistancesCompareEveryPolicyPairAndThePoolsActions) {
+  GateCluster other = good(1);
+  other.policy_batch = [](const Eigen::MatrixXf& s, Eigen::MatrixXf& a) {
+    a.setZero(3, s.cols());
+    a.row(0).setConstant(0.3f);
+    a.row(2).setConstant(0.2f);
+  };
+  other.policy_act = constantAct(0.3f, 0, 0.2f);
+  GateCluster empty;
+  empty.index = 2;
+  const GateResult r = runGate(tinyGate(), "hopper", pool_, {good(0), other, empty});
+  ASSERT_EQ(r.action_distance.rows(), 3);
+  EXPECT_NEAR(r.action_distance(0, 1), (0.2 + 0.2) / 3, 1e-6);
+  EXPECT_NEAR(r.action_distance(1, 0), r.action_distance(0, 1), 0);
+  EXPECT_EQ(r.action_distance(0, 0), 0.0);
+  EXPECT_NEAR(r.pool_action_distance[0], 0.05 / 3, 1e-6);
+  EXPECT_NEAR(r.pool_action_distance[1], (0.25 + 0.2) / 3, 1e-6);
+  EXPECT_TRUE(std::isnan(r.action_distance(2, 0)));
+  EXPECT_TRUE(std::isnan(r.pool_action_distance[2]));
+  const std::string md = validationReport(tinyGate(), r);
+  for (const char* needle : {"## How differently the policies act",
+                             "| 0 | 0 | 0.1333 | n/a | 0.01667 |", "| 2 | n/a | n/a | n/a | n/a |"})
+    EXPECT_NE(md.find(needle), std::string::npos) << needle << "\n" << md;
+  EXPECT_THROW(meanAbsActionDistance(Eigen::MatrixXf::Zero(3, 2), Eigen::MatrixXf::Zero(3, 3)),
+               Error);
+}
+
 TEST(PoolTransitionsFrom, ColumnsAreThePoolsRows) {
   data::Pool pool;
   pool.env = "hopper";

@@ -79,9 +79,10 @@ std::string groupMean(const Eigen::VectorXf& rewards, const std::vector<G>& grou
   return msg(number(steps ? sum / steps : kNaN), " (", steps, " steps)");
 }
 
+// `actions` receives the policy's actions over the pool's states (left empty without a policy).
 ClusterGateResult gateCluster(const GateConfig& config, const std::string& env,
                               const PoolTransitions& pool, const world::ActionBounds& bounds,
-                              const GateCluster& c) {
+                              const GateCluster& c, Eigen::MatrixXf& actions) {
   ClusterGateResult out;
   out.index = c.index;
   out.users = c.users;
@@ -94,7 +95,7 @@ ClusterGateResult gateCluster(const GateConfig& config, const std::string& env,
   }
   std::vector<ValidationCheck>& checks = out.validation.checks;
 
-  const Eigen::MatrixXf actions = poolActions(c, pool.states, static_cast<int>(bounds.low.size()));
+  actions = poolActions(c, pool.states, static_cast<int>(bounds.low.size()));
   checks.push_back(checkActionsFinite(actions));
   checks.push_back(checkActionsInBounds(actions, bounds));
 
@@ -139,6 +140,29 @@ std::string joinUsers(const std::vector<std::string>& users) {
   std::string out;
   for (std::size_t i = 0; i < users.size(); ++i) out += (i ? ", " : "") + users[i];
   return out;
+}
+
+// The report's section on how differently the policies act (GateResult::action_distance).
+std::string actionDistanceTable(const GateResult& result) {
+  const Eigen::Index k = result.action_distance.rows();
+  if (k == 0 || result.pool_action_distance.size() != k) return "";
+  std::ostringstream md;
+  md << "## How differently the policies act\n\n";
+  md << "Mean |a_i - a_j| per action entry over the pool's states (actions in [-1, 1] per "
+        "joint); the last column against the pool's own actions. Policies that act alike are "
+        "one policy validated several times. Not a check.\n\n";
+  md << "| cluster |";
+  for (Eigen::Index j = 0; j < k; ++j) md << " " << result.clusters[j].index << " |";
+  md << " pool actions |\n|---|";
+  for (Eigen::Index j = 0; j <= k; ++j) md << "---|";
+  md << "\n";
+  for (Eigen::Index i = 0; i < k; ++i) {
+    md << "| " << result.clusters[i].index << " |";
+    for (Eigen::Index j = 0; j < k; ++j) md << " " << number(result.action_distance(i, j)) << " |";
+    md << " " << number(result.pool_action_distance[i]) << " |\n";
+  }
+  md << "\n";
+  return md.str();
 }
 
 }  // namespace
@@ -321,12 +345,31 @@ GateResult runGate(const GateConfig& config, const std::string& env, const PoolT
   GateResult result;
   result.env = env;
   result.passed = true;
-  for (const GateCluster& c : clusters) {
-    result.clusters.push_back(gateCluster(config, env, pool, bounds, c));
+  std::vector<Eigen::MatrixXf> actions(clusters.size());
+  for (std::size_t i = 0; i < clusters.size(); ++i) {
+    result.clusters.push_back(gateCluster(config, env, pool, bounds, clusters[i], actions[i]));
     const ClusterGateResult& r = result.clusters.back();
     if (!r.empty && !r.validation.passed) result.passed = false;
   }
+  const auto k = static_cast<Eigen::Index>(clusters.size());
+  result.action_distance = Eigen::MatrixXd::Constant(k, k, kNaN);
+  result.pool_action_distance = Eigen::VectorXd::Constant(k, kNaN);
+  for (Eigen::Index i = 0; i < k; ++i) {
+    if (actions[i].size() == 0) continue;
+    result.pool_action_distance[i] = meanAbsActionDistance(actions[i], pool.actions);
+    for (Eigen::Index j = 0; j <= i; ++j)
+      if (actions[j].size() != 0)
+        result.action_distance(i, j) = result.action_distance(j, i) =
+            meanAbsActionDistance(actions[i], actions[j]);
+  }
   return result;
+}
+
+double meanAbsActionDistance(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b) {
+  if (a.rows() != b.rows() || a.cols() != b.cols() || a.size() == 0)
+    throw Error(msg("action distance: ", a.rows(), "x", a.cols(), " against ", b.rows(), "x",
+                    b.cols(), "; need the same non-empty shape"));
+  return (a - b).cast<double>().cwiseAbs().mean();
 }
 
 std::string validationReport(const GateConfig& config, const GateResult& result,
@@ -368,6 +411,7 @@ std::string validationReport(const GateConfig& config, const GateResult& result,
     md << "\n";
   }
 
+  md << actionDistanceTable(result);
   if (!welfare.empty()) {
     md << "## Welfare\n\n";
     md << "| method | utilitarian | egalitarian | Nash |\n";

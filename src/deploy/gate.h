@@ -96,7 +96,16 @@ struct GateResult {
   std::vector<ClusterGateResult> clusters;
   bool passed = false;  // every cluster that serves users passed (empty ones do not count)
   std::vector<int> emptyClusters() const;
+  // How differently the policies act, over the pool's states (not a check; the report shows it):
+  // mean |a_i - a_j| per action entry between the policies of clusters[i] and clusters[j], and
+  // of each against the pool's own actions. NaN where a cluster has no policy. K policies that
+  // act alike are one policy validated K times.
+  Eigen::MatrixXd action_distance;       // K x K, symmetric, 0 on the diagonal
+  Eigen::VectorXd pool_action_distance;  // K
 };
+
+// Mean |a - b| over every entry of two same-shaped action matrices (act_dim x n).
+double meanAbsActionDistance(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b);
 
 // Runs every check for every cluster. The rollouts of all clusters use the same episode seeds.
 // Throws prec::Error naming the cluster for a non-empty cluster without policy or reward
