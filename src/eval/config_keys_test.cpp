@@ -97,7 +97,8 @@ struct FileLoaders {
 
 FileLoaders loadersFor(const fs::path& file) {
   const std::string name = file.filename().string();
-  if (name == "pools.yaml")
+  // pools.yaml, and experiments' generator settings named pools_*.yaml.
+  if (name == "pools.yaml" || name.rfind("pools_", 0) == 0)
     return {{{"generate", [](const ConfigSection& s) { world::generateConfigFrom(s); }},
              {"*", [](const ConfigSection& s) { world::generatorConfigFrom(s); }}},
             {}};
