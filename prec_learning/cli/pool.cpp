@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <ctime>
 #include <map>
+#include <utility>
 
 #include "command.h"
 #include "data/pool.h"
@@ -96,7 +97,8 @@ int merge(const Flags& f) {
                     inputs.size()));
   std::vector<data::Pool> parts;
   for (const std::string& path : inputs) parts.push_back(data::loadPool(path));
-  data::Pool pool = data::mergePools(parts, inputs);
+  // One input is only filtered: its generator is not wrapped as a merge of one.
+  data::Pool pool = parts.size() == 1 ? std::move(parts[0]) : data::mergePools(parts, inputs);
   if (filter) {
     std::vector<data::Tier> tiers;
     for (const std::string& name : splitList(f.get("tiers", ""))) {

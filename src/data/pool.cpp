@@ -68,6 +68,15 @@ void Pool::append(const Pool& other) {
   rebuildSegments();
 }
 
+namespace {
+// A pool's generator attribute as JSON, for nesting in a derived pool's; a string that does not
+// parse is kept as a string.
+nlohmann::json generatorJson(const Pool& pool) {
+  nlohmann::json g = nlohmann::json::parse(pool.generator, nullptr, false);
+  return g.is_discarded() ? nlohmann::json(pool.generator) : g;
+}
+}  // namespace
+
 Pool mergePools(const std::vector<Pool>& parts, const std::vector<std::string>& sources) {
   if (parts.empty()) throw Error("pool merge: no pool to merge");
   if (sources.size() != parts.size())
@@ -82,9 +91,7 @@ Pool mergePools(const std::vector<Pool>& parts, const std::vector<std::string>& 
         throw Error(msg("pool merge: ", sources[i], ": ", e.what()));
       }
     }
-    nlohmann::json g = nlohmann::json::parse(parts[i].generator, nullptr, false);
-    if (g.is_discarded()) g = parts[i].generator;  // keep an unparsable string as it is
-    generators.push_back({{"source", sources[i]}, {"generator", g}});
+    generators.push_back({{"source", sources[i]}, {"generator", generatorJson(parts[i])}});
   }
   merged.generator = nlohmann::json{{"merged", generators}}.dump();
   return merged;
@@ -122,9 +129,7 @@ Pool selectTiers(const Pool& pool, const std::vector<Tier>& tiers) {
   }
   if (out.episodes.empty())
     throw Error(msg("pool select: no episode of the tiers ", names.dump(), " in the pool"));
-  nlohmann::json of = nlohmann::json::parse(pool.generator, nullptr, false);
-  if (of.is_discarded()) of = pool.generator;
-  out.generator = nlohmann::json{{"tiers", names}, {"of", of}}.dump();
+  out.generator = nlohmann::json{{"tiers", names}, {"of", generatorJson(pool)}}.dump();
   out.rebuildSegments();
   return out;
 }
