@@ -47,11 +47,12 @@ void gemmCall(bool transA, bool transB, int m, int n, int k, double alpha, const
 }
 }  // namespace
 
-// The 1-row output layer of a reward head makes two degenerate shapes, which sgemm runs at a
-// fraction of its speed (it packs a whole operand for one row of work):
-//   m == 1 (forward W X, gradient dY Xᵀ): a GEMV, cᵀ = op(B)ᵀ aᵀ;
-//   k == 1 (input gradient Wᵀ dY):        an outer product, written column by column.
-// Both give the same values as sgemm up to float summation order.
+// Three degenerate shapes run at a fraction of sgemm's speed (it packs a whole operand for one
+// row or column of work), so they are routed around it:
+//   m == 1 (a 1-row output layer: forward W X, gradient dY Xᵀ): a GEMV, cᵀ = op(B)ᵀ aᵀ;
+//   n == 1 (one sample, as a served policy's act(): W x):      a GEMV, c = op(A) b;
+//   k == 1 (input gradient of a 1-row layer, Wᵀ dY):          an outer product, column by column.
+// Each gives the same values as sgemm up to float summation order.
 template <typename S>
 void gemm(const ConstRefT<S>& A, bool transA, const ConstRefT<S>& B, bool transB, RefT<S> C,
           S alpha, S beta) {
@@ -68,6 +69,14 @@ void gemm(const ConstRefT<S>& A, bool transA, const ConstRefT<S>& B, bool transB
       gemv(false, n, int(k), alpha, B.data(), ldb, A.data(), incA, beta, C.data(), ldc);
     else  // B is k x n
       gemv(true, int(k), n, alpha, B.data(), ldb, A.data(), incA, beta, C.data(), ldc);
+    return;
+  }
+  if (n == 1 && k > 0) {
+    const int incB = transB ? ldb : 1;  // op(B) is k x 1
+    if (transA)                         // A is k x m
+      gemv(true, int(k), m, alpha, A.data(), lda, B.data(), incB, beta, C.data(), 1);
+    else  // A is m x k
+      gemv(false, m, int(k), alpha, A.data(), lda, B.data(), incB, beta, C.data(), 1);
     return;
   }
   if (k == 1) {

@@ -61,14 +61,15 @@ TEST(NnLayers, LinearGradientsMatchFiniteDifferences) {
 }
 
 // gemm() against Eigen's product for every transpose combination, on the general shape and on
-// the two degenerate ones it routes around sgemm (m = 1: GEMV; k = 1: outer product), with
+// the three degenerate ones it routes around sgemm (m = 1 and n = 1: GEMV; k = 1: outer product), with
 // beta 0 (C's old contents, even NaN, are ignored) and beta 1 (accumulate), on strided views.
 TEST(NnLayers, GemmMatchesEigenOnGeneralGemvAndOuterShapes) {
   struct Shape {
     Index m, n, k;
   };
   unsigned seed = 10;
-  for (const Shape sh : {Shape{4, 5, 3}, Shape{1, 7, 6}, Shape{5, 6, 1}, Shape{1, 4, 1}})
+  for (const Shape sh : {Shape{4, 5, 3}, Shape{1, 7, 6}, Shape{6, 1, 5}, Shape{1, 1, 4},
+                         Shape{5, 6, 1}, Shape{1, 4, 1}, Shape{3, 1, 1}})
     for (bool tA : {false, true})
       for (bool tB : {false, true})
         for (double beta : {0.0, 1.0}) {
