@@ -61,8 +61,9 @@ TEST(NnLayers, LinearGradientsMatchFiniteDifferences) {
 }
 
 // gemm() against Eigen's product for every transpose combination, on the general shape and on
-// the three degenerate ones it routes around sgemm (m = 1 and n = 1: GEMV; k = 1: outer product), with
-// beta 0 (C's old contents, even NaN, are ignored) and beta 1 (accumulate), on strided views.
+// the three degenerate ones it routes around sgemm (m = 1 and n = 1: GEMV; k = 1: outer
+// product), with beta 0 (C's old contents, even NaN, are ignored) and beta 1 (accumulate), on
+// strided views.
 TEST(NnLayers, GemmMatchesEigenOnGeneralGemvAndOuterShapes) {
   struct Shape {
     Index m, n, k;

@@ -73,7 +73,8 @@ TEST(Policy, ActIsTanhOfTheActorMeanOnTheNormalisedState) {
   for (int j = 0; j < f.obs.cols(); ++j) {
     float a[3];
     policy.act(f.obs.col(j).data(), a);
-    for (int i = 0; i < 3; ++i) EXPECT_FLOAT_EQ(a[i], batch(i, j)) << "obs " << j;
+    // One sample goes through GEMV, a batch through GEMM: equal up to float summation order.
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(a[i], batch(i, j), 1e-6f) << "obs " << j;
   }
 }
 
