@@ -1,11 +1,11 @@
 <launch>
-  <!-- The whole node suite on the committed hopper pool: the MuJoCo sim, scripted users labelling
+  <!-- The whole node suite on a committed pool (Ant by default; config/quick.yaml is sized for it): the MuJoCo sim, scripted users labelling
        into the collector (SQLite store in results/demo), the learner (config/quick.yaml) and the
        policy server, which accepts the learner's signed bundle and drives the sim; rviz with
        rviz:=true. scripts/demo (make demo) starts it, sends the Learn goal and walks the users.
        Example: roslaunch launch/demo.launch rviz:=true -->
-  <arg name="env" default="hopper"/>
-  <arg name="pool" default="$(dirname)/../data/pools/hopper.h5"/>
+  <arg name="env" default="ant" doc="the sim's robot; must be the pool's"/>
+  <arg name="pool" default="$(dirname)/../data/pools/$(arg env).h5"/>
   <arg name="out" default="$(dirname)/../results/demo" doc="store, runs, keys, accepted bundle"/>
   <arg name="keys_dir" default="$(arg out)/keys" doc="prec keys generate output (signs and verifies)"/>
   <arg name="config" default="$(dirname)/../config/quick.yaml"/>
