@@ -2,9 +2,10 @@
   <!-- The robot driven by the policy server, the scripted users labelling, and rviz showing the
        robot (tf + geom markers) and the cluster map. scripts/rviz-screenshot runs it under Xvfb.
        Example: roslaunch launch/viewer.launch bundle_dir:=$PWD/runs/r1/bundle
-                public_key:=$PWD/keys/prec_signing.pub pool:=$PWD/data/pools/hopper.h5 users:=30 -->
+                public_key:=$PWD/keys/prec_signing.pub env:=hopper pool:=$PWD/data/pools/hopper.h5 users:=30 -->
   <arg name="bundle_dir"/>
   <arg name="public_key"/>
+  <arg name="env" default="ant" doc="the sim's robot; must be the pool's and the bundle's"/>
   <arg name="pool"/>
   <arg name="users" default="30"/>
   <arg name="labels_per_user" default="50"/>
@@ -12,6 +13,7 @@
   <arg name="accepted_bundle_dir" default="policy_server/accepted_bundle"/>
   <arg name="rviz" default="true"/>
   <include file="$(dirname)/sim.launch">
+    <arg name="env" value="$(arg env)"/>
     <arg name="sim_time" value="false"/>
   </include>
   <include file="$(dirname)/policy_server.launch">
