@@ -29,7 +29,7 @@ const char* kUsage =
     "usage: prec eval clustering [--envs all|hopper,...] [--dists all|three_groups,...]\n"
     "          [--k 2,3,5] [--seeds 0,1,2] [--methods all|PREC,...] [--config FILE]\n"
     "          [--config-dir DIR] [--pools PATTERN] [--noise 0] [--heldout-share 0]\n"
-    "          [--out results/clustering]\n"
+    "          [--out results/clustering] [--finished-only]\n"
     "  --config      run config: spr, baselines, reward_heads, em, data and noise all come\n"
     "                from it (default DIR/paper.yaml)\n"
     "  --config-dir  descriptors.yaml and users.yaml (default ./config, then the installed\n"
@@ -38,7 +38,8 @@ const char* kUsage =
     "  --heldout-share S  hold out a seeded share S of each user's labels before clustering\n"
     "                and report each partition's held-out label accuracy (0: every label\n"
     "                clusters, the seed's protocol; runs of another share go in another --out)\n"
-    "  finished runs (JSON under OUT/runs/) are read back, not redone\n";
+    "  finished runs (JSON under OUT/runs/) are read back, not redone; the others are computed\n"
+    "  --finished-only  tables from finished runs only: a missing run is an error naming it\n";
 
 template <typename T>
 std::vector<T> numbers(const std::string& flag, const std::string& s) {
@@ -107,7 +108,7 @@ int runEval(const std::vector<std::string>& args) {
   }
   const Flags f(args, 2,
                 {"envs", "dists", "k", "seeds", "methods", "config", "config-dir", "pools", "noise",
-                 "heldout-share", "out"});
+                 "heldout-share", "out", "finished-only"});
   eval::ClusteringExperimentConfig spec;
   const std::string envs = f.get("envs", "all");
   spec.envs = envs == "all" ? robots::robotNames() : splitList(envs);
@@ -126,6 +127,7 @@ int runEval(const std::vector<std::string>& args) {
   spec.noise_level = static_cast<int>(f.getInt("noise", 0));
   spec.heldout_share = f.getDouble("heldout-share", 0);
   learning::heldOutCount(0, spec.heldout_share);  // names heldout_share when outside [0, 1)
+  spec.finished_runs_only = f.has("finished-only");
   const learning::ClusteringConfig methods_config = learning::clusteringConfigFrom(spec.config);
   for (const auto& m : spec.methods) learning::makeClusteringMethod(m, methods_config);  // names
 

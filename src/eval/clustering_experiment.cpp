@@ -177,9 +177,35 @@ int headEpochsOfEm(const learning::LeakyEmConfig& em) {
   return em.init_epochs + em.iterations * em.epochs_per_iteration;
 }
 
+fs::path runFile(const ClusteringExperimentConfig& spec, const std::string& env,
+                 const std::string& dist, std::uint64_t seed, int k, const std::string& method) {
+  return fs::path(spec.out_dir) / "runs" / env / dist / ("seed" + std::to_string(seed)) /
+         (slug(method) + "_k" + std::to_string(k) + ".json");
+}
+
+// Throws prec::Error naming the first missing run and the count when any is missing.
+void requireFinishedRuns(const ClusteringExperimentConfig& spec) {
+  std::size_t missing = 0, total = 0;
+  std::string first;
+  for (const std::string& env : spec.envs)
+    for (const std::string& dist : spec.dists)
+      for (std::uint64_t seed : spec.seeds)
+        for (int k : spec.ks)
+          for (const std::string& method : spec.methods) {
+            ++total;
+            const fs::path file = runFile(spec, env, dist, seed, k, method);
+            if (fs::exists(file)) continue;
+            if (missing++ == 0) first = file.string();
+          }
+  if (missing > 0)
+    throw Error(msg("finished runs only: ", missing, " of ", total, " runs are not finished, the ",
+                    "first ", first, "; run without --finished-only to compute them"));
+}
+
 }  // namespace
 
 std::vector<RunScore> runClusteringExperiment(const ClusteringExperimentConfig& spec) {
+  if (spec.finished_runs_only) requireFinishedRuns(spec);
   std::vector<RunScore> out;
   const users::DataConfig data = users::dataConfigFrom(spec.config.section("data"));
   const learning::ClusteringConfig methods = learning::clusteringConfigFrom(spec.config);
@@ -208,13 +234,11 @@ std::vector<RunScore> runClusteringExperiment(const ClusteringExperimentConfig& 
         users::usersConfigFor(env, spec.noise_level, spec.descriptors, spec.users, spec.config);
     for (const std::string& dist : spec.dists)
       for (std::uint64_t seed : spec.seeds) {
-        const fs::path dir =
-            fs::path(spec.out_dir) / "runs" / env / dist / ("seed" + std::to_string(seed));
         std::unique_ptr<learning::LabelledSegments> inputs, heldout;
         Eigen::MatrixXd phi, w;
         for (int k : spec.ks)
           for (const std::string& method : spec.methods) {
-            const fs::path file = dir / (slug(method) + "_k" + std::to_string(k) + ".json");
+            const fs::path file = runFile(spec, env, dist, seed, k, method);
             bar.setNote(msg(env, " ", dist, " s", seed, " k", k, " ", method));
             if (fs::exists(file)) {
               Eigen::MatrixXd stored_w;

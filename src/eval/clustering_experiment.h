@@ -39,6 +39,9 @@ struct ClusteringExperimentConfig {
   // partition (learning::partitionHeldOutAccuracy, as many head epochs as a whole leaky-EM run). 0,
   // the seed's protocol: every label is used and there is no held-out accuracy.
   double heldout_share = 0;
+  // Read finished runs only: a run missing from OUT/runs is an error (naming it and how many
+  // are missing) instead of being computed, so a tables call cannot start hours of work.
+  bool finished_runs_only = false;
   bool progress = true;
 };
 

@@ -146,6 +146,21 @@ TEST(ClusteringScoring, ReadsBackRunsWrittenBeforeAllKAndBounds) {
   EXPECT_NEAR(km.bound_at_most_k, std::max(exhaustiveBest(w, 2), exhaustiveBest(w, 3)), 1e-12);
   EXPECT_GE(km.bound_all_k, km.sh);
   EXPECT_GE(prec.bound_at_most_k, prec.sh);
+  // Finished runs only: the two stored runs read back; a third method's missing run is an
+  // error naming it, not a run started on the nonexistent pool.
+  spec.finished_runs_only = true;
+  EXPECT_EQ(runClusteringExperiment(spec).size(), 2u);
+  spec.methods = {"K-Means", "MLP", "PREC"};
+  try {
+    runClusteringExperiment(spec);
+    FAIL();
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("1 of 3 runs are not finished"), std::string::npos) << what;
+    EXPECT_NE(what.find("seed0/mlp_k3.json"), std::string::npos) << what;
+  }
+  spec.methods = {"K-Means", "PREC"};
+  spec.finished_runs_only = false;
   // Those runs held nothing out: an experiment that holds labels out must not read them back.
   EXPECT_EQ(km.heldout_share, 0.0);
   EXPECT_TRUE(std::isnan(km.heldout_accuracy));
