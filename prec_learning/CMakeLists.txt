@@ -22,7 +22,8 @@ if(CATKIN_ENABLE_TESTING)
   # It also runs the built `prec` on every subcommand with a mistyped flag.
   add_dependencies(prec_cli_flags_test prec)
   target_compile_definitions(prec_cli_flags_test PRIVATE PREC_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}"
-                             PREC_CLI="$<TARGET_FILE:prec>")
+                             PREC_CLI="$<TARGET_FILE:prec>"
+                             PREC_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")
   prec_set_flags(prec_cli_flags_test)
 
   # The SLURM executor of `prec suite run` on a single-node cluster: the test binary runs

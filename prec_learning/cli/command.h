@@ -54,6 +54,10 @@ class Flags {
 // directory above it (data/pools/{env}.h5), so a checkout and an installation read alike.
 std::string configDir(const Flags& f);
 
+// "prec " + args as a shell would take them back: an argument holding anything outside
+// [A-Za-z0-9_./,=:+-] is single-quoted. Tables carry it, so each says what made it.
+std::string commandLine(const std::vector<std::string>& args);
+
 // "a,b,,c" -> {"a", "b", "c"}: a flag's comma-separated list, empty items dropped.
 std::vector<std::string> splitList(const std::string& text);
 std::string projectDir(const std::string& config_dir);

@@ -135,9 +135,11 @@ int runEval(const std::vector<std::string>& args) {
   const std::string t1 = eval::table1Markdown(runs, spec.methods, spec.ks);
   const std::string per_env = eval::perEnvMarkdown(runs, spec.methods, spec.ks);
   std::printf("## Table 1 (mean over envs)\n\n%s\n## Per env\n%s", t1.c_str(), per_env.c_str());
+  // The files say which runs they cover: a call over a subset of OUT's runs replaces them.
+  const std::string made_by = "Made by `" + commandLine(args) + "`\n\n";
   std::filesystem::create_directories(spec.out_dir);
-  std::ofstream(spec.out_dir + "/table1.md") << t1;
-  std::ofstream(spec.out_dir + "/per_env.md") << per_env;
+  std::ofstream(spec.out_dir + "/table1.md") << made_by << t1;
+  std::ofstream(spec.out_dir + "/per_env.md") << made_by << per_env;
   return 0;
 }
 

@@ -106,6 +106,23 @@ std::vector<std::string> splitList(const std::string& text) {
   return out;
 }
 
+std::string commandLine(const std::vector<std::string>& args) {
+  std::string line = "prec";
+  for (const std::string& a : args) {
+    const bool plain = !a.empty() && a.find_first_not_of(
+                                         "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                         "0123456789_./,=:+-") == std::string::npos;
+    if (plain) {
+      line += " " + a;
+      continue;
+    }
+    line += " '";
+    for (char c : a) line += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += "'";
+  }
+  return line;
+}
+
 std::string configDir(const Flags& f) {
   if (f.has("config-dir")) {
     const std::string dir = f.get("config-dir", "");

@@ -6,6 +6,9 @@
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 
 #include "../cli/command.h"
@@ -92,6 +95,13 @@ TEST(CliFlags, SplitListDropsEmptyItems) {
   EXPECT_TRUE(splitList("").empty());
 }
 
+TEST(CliFlags, CommandLineQuotesOnlyWhatTheShellWouldSplit) {
+  EXPECT_EQ(commandLine({"eval", "clustering", "--k", "2,3,5", "--out=results/x"}),
+            "prec eval clustering --k 2,3,5 --out=results/x");
+  EXPECT_EQ(commandLine({"--methods", "K-Means (Axis),PREC+", "", "it's"}),
+            "prec --methods 'K-Means (Axis),PREC+' '' 'it'\\''s'");
+}
+
 TEST(CliFlags, EverySubcommandRejectsAMistypedFlagBeforeWorking) {
   // Each with the flags it requires, so only the typo is wrong.
   for (const char* sub :
@@ -107,6 +117,34 @@ TEST(CliFlags, EverySubcommandRejectsAMistypedFlagBeforeWorking) {
     EXPECT_EQ(status, 1) << sub << ": " << out;
     EXPECT_NE(out.find("unknown flag --transition "), std::string::npos) << sub << ": " << out;
   }
+}
+
+// The table files name the command that wrote them: a call over some of OUT's runs
+// replaces the tables, so they must say which runs they cover.
+TEST(CliFlags, EvalClusteringTablesNameTheCommandThatMadeThem) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / "prec_cli_tables_test";
+  fs::remove_all(out);
+  fs::create_directories(out / "runs/hopper/edge/seed0");
+  // One finished Random run of four users (two groups); the read-back needs no pool.
+  std::ofstream(out / "runs/hopper/edge/seed0/random_k2.json")
+      << R"({"env": "hopper", "dist": "edge", "seed": 0, "k": 2, "method": "Random",
+             "sh": 0.25, "ch": 3.0, "defined": true, "non_empty": 2, "seconds": 0.1,
+             "empty_clusters": null, "users": [{"w": [1, 0, 0]}, {"w": [0.9, 0.1, 0]},
+             {"w": [0, 0, 1]}, {"w": [0, 0.1, 0.9]}]})";
+  const std::string args =
+      "eval clustering --envs hopper --dists edge --k 2 --seeds 0"
+      " --methods Random --finished-only --config-dir " PREC_CONFIG_DIR " --out " +
+      out.string();
+  const auto [status, printed] = runPrec(args);
+  ASSERT_EQ(status, 0) << printed;
+  for (const char* name : {"table1.md", "per_env.md"}) {
+    std::ifstream in(out / name);
+    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    EXPECT_EQ(text.rfind("Made by `prec " + args + "`\n", 0), 0u) << name << ":\n" << text;
+    EXPECT_NE(text.find("| Random | **0.250** |"), std::string::npos) << name << ":\n" << text;
+  }
+  fs::remove_all(out);
 }
 
 TEST(CliFlags, EverySubcommandHasHelp) {
