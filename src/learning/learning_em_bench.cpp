@@ -242,11 +242,13 @@ void BM_EmIterationHopper(benchmark::State& state) {
     return;
   }
   const int users = static_cast<int>(state.range(0)), mode = static_cast<int>(state.range(1));
+  const int workers = static_cast<int>(state.range(2));
   const int epochs = 3;
   const LabelledSegments data = hopperLabels(*pool, users);
   RewardHeadConfig hc = paperRewardHeads();
   hc.aggregate = mode == 0 ? SegmentAggregation::kNone : SegmentAggregation::kSegments;
   if (mode == 2) hc.batch = 0;
+  hc.workers = workers;
   RewardHeads heads(hc, data.featureDim(), kK, 1);
   std::vector<int> z(users);
   for (int i = 0; i < users; ++i) z[i] = i % kK;
@@ -278,16 +280,19 @@ void BM_EmIterationHopper(benchmark::State& state) {
   state.counters["rss_MB"] = peakRssMb();
   state.counters["load1"] = loadAverage1();
 }
-// The per-label path at N = 300 only (it grows with the labels: about 20x longer at 3,000);
-// the aggregated paths at the three N.
+// Args: users, mode, member threads. The per-label path at N = 300 only (it grows with the
+// labels: about 20x longer at 3,000); the aggregated paths at the three N, on one thread and
+// (N = 10,000) on the machine's two, as the learner runs it.
 BENCHMARK(BM_EmIterationHopper)
-    ->Args({300, 0})
-    ->Args({300, 1})
-    ->Args({3000, 1})
-    ->Args({10000, 1})
-    ->Args({300, 2})
-    ->Args({3000, 2})
-    ->Args({10000, 2})
+    ->Args({300, 0, 1})
+    ->Args({300, 1, 1})
+    ->Args({3000, 1, 1})
+    ->Args({10000, 1, 1})
+    ->Args({10000, 1, 2})
+    ->Args({300, 2, 1})
+    ->Args({3000, 2, 1})
+    ->Args({10000, 2, 1})
+    ->Args({10000, 2, 2})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 

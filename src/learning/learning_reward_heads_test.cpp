@@ -1,13 +1,16 @@
 // The omega-weighted M-step of the reward heads: a user weighted 0 adds nothing, a user weighted
 // nu adds nu times its gradient (the AdamW step itself is scale-free, so proportionality is
 // checked on the gradient of the first full-batch step), and the float path (features read in
-// place) agrees with the double path (features gathered into a copy).
+// place) agrees with the double path (features gathered into a copy), and the members train and
+// score alike on any number of threads.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "learning/reward_heads.h"
 #include "learning/synthetic_labels_test_support.h"
+#include "nn/blas.h"
 #include "util/error.h"
 
 namespace prec::learning {
@@ -141,6 +144,63 @@ TEST(RewardHeadsPrecision, FloatAndDoubleAgree) {
   EXPECT_LE((ll_f - ll_d).cwiseAbs().maxCoeff(), 1e-4 * ll_d.cwiseAbs().maxCoeff());
   // Training moved the heads, so the agreement above is not just that of the initial weights.
   EXPECT_GT((d.segmentScores(s.data) - d0).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+// The members are independent, so spreading them over threads changes nothing: after two
+// epochs on 2 and 4 member threads (per label and by segment) every parameter, the returned
+// loss and every log-likelihood are bit for bit those of one member thread on one BLAS thread
+// (the member threads run one BLAS thread each; OpenBLAS on two threads splits some sums, so
+// it rounds differently), and OpenBLAS's own thread count is back to what it was.
+TEST(RewardHeadsWorkers, EveryThreadCountTrainsAndScoresAlike) {
+  SyntheticSpec spec;
+  spec.users = 6;
+  spec.labels_per_user = 40;
+  spec.groups = 3;
+  spec.segments = 60;
+  spec.segment_length = 10;
+  spec.feature_dim = 24;
+  spec.seed = 9;
+  const SyntheticSet s = makeSyntheticSet(spec);
+  Eigen::MatrixXd omega = Eigen::MatrixXd::Constant(6, 3, 0.05);
+  for (int u = 0; u < 6; ++u) omega(u, s.group[u]) = 1.0;
+  for (SegmentAggregation aggregate : {SegmentAggregation::kNone, SegmentAggregation::kSegments}) {
+    RewardHeadConfig config = smallHeads(32);
+    config.ensemble = 3;
+    config.hidden = {48, 48};
+    config.aggregate = aggregate;
+    std::vector<Eigen::VectorXf> reference;
+    double reference_loss = 0;
+    Eigen::MatrixXd reference_ll;
+    for (int workers : {1, 2, 4}) {
+      config.workers = workers;
+      RewardHeads heads(config, s.data.featureDim(), 3, kHeadSeed);
+      const int blas_before = nn::blasThreads();
+      std::optional<nn::ScopedBlasThreads> one_blas_thread;
+      if (workers == 1) one_blas_thread.emplace(1);
+      double loss = 0;
+      for (int epoch = 0; epoch < 2; ++epoch)
+        loss = heads.trainEpoch(s.data, omega, kEpochSeed + epoch);
+      const Eigen::MatrixXd ll = heads.userLogLikelihood(s.data);
+      one_blas_thread.reset();
+      EXPECT_EQ(nn::blasThreads(), blas_before) << workers << " workers";
+      std::vector<Eigen::VectorXf> params;
+      for (int k = 0; k < 3; ++k)
+        for (int e = 0; e < 3; ++e) params.push_back(heads.head(k).member(e).params());
+      if (workers == 1) {
+        reference = params;
+        reference_loss = loss;
+        reference_ll = ll;
+        continue;
+      }
+      for (std::size_t i = 0; i < params.size(); ++i)
+        EXPECT_TRUE(params[i] == reference[i]) << "member " << i << ", " << workers << " workers";
+      EXPECT_EQ(loss, reference_loss) << workers << " workers";
+      EXPECT_TRUE(ll == reference_ll) << workers << " workers";
+    }
+    // Training moved the heads away from their initial weights.
+    RewardHeads fresh(config, s.data.featureDim(), 3, kHeadSeed);
+    EXPECT_FALSE(fresh.head(0).member(0).params() == reference[0]);
+  }
 }
 
 }  // namespace

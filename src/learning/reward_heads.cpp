@@ -2,14 +2,17 @@
 
 #include <algorithm>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <string>
 #include <type_traits>
 
 #include "learning/segment_aggregation.h"
+#include "nn/blas.h"
 #include "nn/losses.h"
 #include "nn/rng.h"
 #include "util/error.h"
+#include "util/parallel_for.h"
 
 namespace prec::learning {
 
@@ -94,6 +97,24 @@ void RewardHeadsT<S>::addEncodedGradient(const nn::ConstRefT<S>& dx, bool first)
 }
 
 template <typename S>
+int RewardHeadsT<S>::memberWorkers() const {
+  const int members = numClusters() * config_.ensemble;
+  return hasEncoder() ? 1 : std::max(1, std::min(config_.workers, members));
+}
+
+template <typename S>
+template <typename MemberPass>
+void RewardHeadsT<S>::forEachMember(const MemberPass& member, double* sum) {
+  const int e_count = config_.ensemble, workers = memberWorkers();
+  if (static_cast<int>(scratch_.size()) < workers) scratch_.resize(workers);
+  memberLoss_.assign(static_cast<std::size_t>(numClusters()) * e_count, 0.0);
+  parallelFor(static_cast<int>(memberLoss_.size()), workers, [&](int i, int worker) {
+    memberLoss_[i] = member(i / e_count, i % e_count, scratch_[worker]);
+  });
+  for (double loss : memberLoss_) *sum += loss;
+}
+
+template <typename S>
 nn::ConstRefT<S> RewardHeadsT<S>::gather(const LabelledSegments& data, const int* segments,
                                          int count) {
   const nn::Index t = data.segment_length, cols = static_cast<nn::Index>(count) * t;
@@ -118,6 +139,9 @@ nn::ConstRefT<S> RewardHeadsT<S>::segmentRange(const LabelledSegments& data, int
 template <typename S>
 double RewardHeadsT<S>::trainEpoch(const LabelledSegments& data, const Eigen::MatrixXd& omega,
                                    std::uint64_t seed) {
+  // Several member threads, one BLAS thread each: never two thread pools on the same cores.
+  std::optional<nn::ScopedBlasThreads> one_blas_thread;
+  if (memberWorkers() > 1) one_blas_thread.emplace(1);
   return config_.aggregate == SegmentAggregation::kSegments ? trainEpochBySegment(data, omega, seed)
                                                             : trainEpochByLabel(data, omega, seed);
 }
@@ -143,7 +167,6 @@ double RewardHeadsT<S>::trainEpochByLabel(const LabelledSegments& data,
     const int b = std::min(batch, n - start);
     batchSegments_.resize(b);
     y_.resize(b);
-    w_.resize(b);
     for (int j = 0; j < b; ++j) {
       const int m = order[start + j];
       batchSegments_[j] = data.segment[m];
@@ -152,25 +175,26 @@ double RewardHeadsT<S>::trainEpochByLabel(const LabelledSegments& data,
     // One gathered minibatch for all K x E members; the members read it (or its encoding)
     // in place.
     const nn::ConstRefT<S> x = headInput(gather(data, batchSegments_.data(), b), true);
-    score_.resize(1, b);
-    dScore_.resize(1, b);
-    dStep_.resize(1, static_cast<nn::Index>(b) * t);
-    for (int k = 0; k < k_count; ++k) {
-      for (int j = 0; j < b; ++j) {
-        const int m = order[start + j];
-        w_[j] = static_cast<S>(data.weight[m] * omega(data.user[m], k));
-      }
-      for (int e = 0; e < e_count; ++e) {
-        nn::MlpT<S>& net = heads_[k].member(e);
-        const auto logits = net.forwardNoCopy(x, true);
-        nn::segmentMeanForward<S>(logits, t, score_);
-        loss_sum += nn::bceWithLogits<S>(score_, y_, w_, dScore_);
-        nn::segmentMeanBackward<S>(dScore_, t, dStep_);
-        const nn::ConstRefT<S> dx = net.backward(dStep_, hasEncoder());
-        if (hasEncoder()) addEncodedGradient(dx, k == 0 && e == 0);
-        optimizers_[k * e_count + e].step(net);
-      }
-    }
+    forEachMember(
+        [&](int k, int e, MemberScratch& s) {
+          s.w.resize(b);
+          for (int j = 0; j < b; ++j) {
+            const int m = order[start + j];
+            s.w[j] = static_cast<S>(data.weight[m] * omega(data.user[m], k));
+          }
+          s.score.resize(1, b);
+          s.dScore.resize(1, b);
+          s.dStep.resize(1, static_cast<nn::Index>(b) * t);
+          nn::MlpT<S>& net = heads_[k].member(e);
+          nn::segmentMeanForward<S>(net.forwardNoCopy(x, true), t, s.score);
+          const double loss = nn::bceWithLogits<S>(s.score, y_, s.w, s.dScore);
+          nn::segmentMeanBackward<S>(s.dScore, t, s.dStep);
+          const nn::ConstRefT<S> dx = net.backward(s.dStep, hasEncoder());
+          if (hasEncoder()) addEncodedGradient(dx, k == 0 && e == 0);
+          optimizers_[k * e_count + e].step(net);
+          return loss;
+        },
+        &loss_sum);
     if (hasEncoder()) {
       encoder_.backward(dEncoded_);
       encoder_optimizer_.step(encoder_);
@@ -209,26 +233,27 @@ double RewardHeadsT<S>::trainEpochBySegment(const LabelledSegments& data,
       batchSegments_.resize(pb);
       for (int j = 0; j < pb; ++j) batchSegments_[j] = sums.segments[order[start + p0 + j]];
       const nn::ConstRefT<S> x = headInput(gather(data, batchSegments_.data(), pb), true);
-      score_.resize(1, pb);
-      dScore_.resize(1, pb);
-      dStep_.resize(1, static_cast<nn::Index>(pb) * t);
-      w_.resize(pb);
-      y_.resize(pb);
-      for (int k = 0; k < k_count; ++k) {
-        for (int j = 0; j < pb; ++j) {
-          const int col = order[start + p0 + j];
-          w_[j] = static_cast<S>(sums.weight(k, col));
-          y_[j] = static_cast<S>(sums.target(k, col));
-        }
-        for (int e = 0; e < e_count; ++e) {
-          nn::MlpT<S>& net = heads_[k].member(e);
-          nn::segmentMeanForward<S>(net.forwardNoCopy(x, true), t, score_);
-          loss_sum += summedBceWithLogits<S>(score_, w_, y_, scale, dScore_);
-          nn::segmentMeanBackward<S>(dScore_, t, dStep_);
-          const nn::ConstRefT<S> dx = net.backward(dStep_, hasEncoder(), /*accumulate=*/p0 > 0);
-          if (hasEncoder()) addEncodedGradient(dx, k == 0 && e == 0);
-        }
-      }
+      forEachMember(
+          [&](int k, int e, MemberScratch& s) {
+            s.w.resize(pb);
+            s.y.resize(pb);
+            for (int j = 0; j < pb; ++j) {
+              const int col = order[start + p0 + j];
+              s.w[j] = static_cast<S>(sums.weight(k, col));
+              s.y[j] = static_cast<S>(sums.target(k, col));
+            }
+            s.score.resize(1, pb);
+            s.dScore.resize(1, pb);
+            s.dStep.resize(1, static_cast<nn::Index>(pb) * t);
+            nn::MlpT<S>& net = heads_[k].member(e);
+            nn::segmentMeanForward<S>(net.forwardNoCopy(x, true), t, s.score);
+            const double loss = summedBceWithLogits<S>(s.score, s.w, s.y, scale, s.dScore);
+            nn::segmentMeanBackward<S>(s.dScore, t, s.dStep);
+            const nn::ConstRefT<S> dx = net.backward(s.dStep, hasEncoder(), /*accumulate=*/p0 > 0);
+            if (hasEncoder()) addEncodedGradient(dx, k == 0 && e == 0);
+            return loss;
+          },
+          &loss_sum);
       if (hasEncoder()) encoder_.backward(dEncoded_, false, /*accumulate=*/p0 > 0);
     }
     for (int k = 0; k < k_count; ++k)
@@ -244,15 +269,20 @@ Eigen::MatrixXd RewardHeadsT<S>::segmentScores(const LabelledSegments& data) {
   const int s_count = data.numSegments(), t = data.segment_length, e_count = config_.ensemble;
   const int chunk = std::max(1, config_.batch > 0 ? config_.batch : 256);
   Eigen::MatrixXd out(numClusters() * e_count, s_count);
+  std::optional<nn::ScopedBlasThreads> one_blas_thread;
+  if (memberWorkers() > 1) one_blas_thread.emplace(1);
   for (int start = 0; start < s_count; start += chunk) {
     const int b = std::min(chunk, s_count - start);
     const nn::ConstRefT<S> x = headInput(segmentRange(data, start, b), false);
-    score_.resize(1, b);
-    for (int k = 0; k < numClusters(); ++k)
-      for (int e = 0; e < e_count; ++e) {
-        nn::segmentMeanForward<S>(heads_[k].member(e).forwardNoCopy(x, false), t, score_);
-        out.block(k * e_count + e, start, 1, b) = score_.template cast<double>();
-      }
+    double unused = 0;
+    forEachMember(
+        [&](int k, int e, MemberScratch& s) {
+          s.score.resize(1, b);
+          nn::segmentMeanForward<S>(heads_[k].member(e).forwardNoCopy(x, false), t, s.score);
+          out.block(k * e_count + e, start, 1, b) = s.score.template cast<double>();
+          return 0.0;
+        },
+        &unused);
   }
   return out;
 }

@@ -52,6 +52,12 @@ struct RewardHeadConfig {
   int batch = 0;  // labels (kNone) or distinct segments (kSegments) per minibatch; <= 0: all
   SegmentAggregation aggregate = SegmentAggregation::kNone;
   HeadEncoderConfig encoder;  // set in code, never read from reward_heads: (see above)
+  // Threads over the K x E members in the M-step and the scores, each with one BLAS thread
+  // (OpenBLAS's own count is restored after). The members are independent, so any count > 1
+  // gives bit for bit the result of one thread on one BLAS thread. Set in code (the learner
+  // gives it its BLAS thread budget), never read from reward_heads:. With an encoder the
+  // members run on one thread: they add into its gradient in turn.
+  int workers = 1;
 };
 // Every key is required; throws prec::Error naming the key and the file.
 RewardHeadConfig rewardHeadConfigFrom(const ConfigSection& section);
@@ -109,6 +115,16 @@ class RewardHeadsT {
   nn::ConstRefT<S> headInput(const nn::ConstRefT<S>& x, bool training);
   // Member e's input gradient, into the encoder's output gradient (accumulated over members).
   void addEncodedGradient(const nn::ConstRefT<S>& dx, bool first);
+  // Per-thread scratch of one member's pass.
+  struct MemberScratch {
+    nn::MatrixT<S> score, dScore, dStep;
+    nn::VectorT<S> y, w;
+  };
+  // Runs member(k, e, scratch) for every (cluster k, member e) on `workers` threads and adds
+  // the doubles it returns to *sum in (k, e) order, so the sum is the same whatever the threads.
+  template <typename MemberPass>
+  void forEachMember(const MemberPass& member, double* sum);
+  int memberWorkers() const;
   RewardHeadConfig config_;
   std::vector<nn::EnsembleT<S>> heads_;
   std::vector<nn::AdamWT<S>> optimizers_;  // one per (cluster, member): index k*E + e
@@ -116,8 +132,10 @@ class RewardHeadsT {
   nn::AdamWT<S> encoder_optimizer_;
   nn::MatrixT<S> dEncoded_;  // dLoss/d(encoder output) of the current pass
   // Workspaces reused across minibatches (no allocation after the first batch).
-  nn::MatrixT<S> x_, dStep_, score_, dScore_;
-  nn::VectorT<S> y_, w_;
+  nn::MatrixT<S> x_;
+  nn::VectorT<S> y_;
+  std::vector<MemberScratch> scratch_;  // one per member thread
+  std::vector<double> memberLoss_;      // k*E + e
   std::vector<int> batchSegments_;
 };
 

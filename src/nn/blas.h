@@ -7,6 +7,17 @@ namespace prec::nn {
 // Warms the library first (warmBlas).
 int setBlasThreads(int threads);
 int blasThreads();
+// setBlasThreads for a scope: the previous count comes back at its end.
+class ScopedBlasThreads {
+ public:
+  explicit ScopedBlasThreads(int threads) : previous_(setBlasThreads(threads)) {}
+  ~ScopedBlasThreads() { setBlasThreads(previous_); }
+  ScopedBlasThreads(const ScopedBlasThreads&) = delete;
+  ScopedBlasThreads& operator=(const ScopedBlasThreads&) = delete;
+
+ private:
+  int previous_;
+};
 // The BLAS library's self-description, e.g. "OpenBLAS 0.3.21 ... Haswell MAX_THREADS=64".
 const char* blasConfig();
 

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <filesystem>
 #include <mutex>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -26,6 +25,7 @@
 #include "policy/relabel.h"
 #include "util/config.h"
 #include "util/error.h"
+#include "util/parallel_for.h"
 #include "world/env.h"
 
 namespace prec::pipeline {
@@ -120,8 +120,11 @@ EmCheckpoint emStage(Run& run, learning::Encoder& encoder, const data::LabelSet&
                      learning::RewardHeads& heads) {
   const int k = run.request.k;
   const learning::ClusteringConfig& cc = run.cfg.clustering;
+  learning::RewardHeadConfig head_config = cc.reward_heads;
+  // The heads' members train side by side on the process's BLAS threads, one BLAS thread each.
+  head_config.workers = nn::blasThreads();
   if (hasEmCheckpoint(run.dir, k)) {
-    heads = learning::RewardHeads(cc.reward_heads, encoder.latentDim(), k, 0);
+    heads = learning::RewardHeads(head_config, encoder.latentDim(), k, 0);
     return loadEmCheckpoint(run.dir, heads);
   }
   const auto t0 = std::chrono::steady_clock::now();
@@ -132,7 +135,7 @@ EmCheckpoint emStage(Run& run, learning::Encoder& encoder, const data::LabelSet&
   int done = 0;
   auto init = learning::makeClusteringMethod(cc.em.init, cc);
   learning::PrecFit fit = learning::fitPrec(
-      data, k, cc.em.seed, cc.reward_heads, cc.em, *init, [&](const learning::ElboRecord& rec) {
+      data, k, cc.em.seed, head_config, cc.em, *init, [&](const learning::ElboRecord& rec) {
         const double f = std::min(1.0, double(++done) / (rounds + 1));
         run.progress.report(
             "em", -1, kSprShare + kEmShare * f, f, rec.elbo,
@@ -249,35 +252,10 @@ void iqlStage(Run& run, const std::vector<std::vector<float>>& rewards,
                       [&](const std::string& tmp) { trainer.policy().save(tmp); });
     run.timer.add(msg("iql_cluster_", c), secondsSince(t0));
   };
-  std::vector<int> queue(clusters.rbegin(), clusters.rend());
-  std::mutex queue_mutex;
-  std::exception_ptr failure;
-  auto worker = [&] {
-    for (;;) {
-      int c;
-      {
-        std::lock_guard<std::mutex> lock(queue_mutex);
-        if (queue.empty() || failure) return;
-        c = queue.back();
-        queue.pop_back();
-      }
-      try {
-        train_cluster(c);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(queue_mutex);
-        if (!failure) failure = std::current_exception();
-        return;
-      }
-    }
-  };
   const int threads = std::max(1, std::min<int>(workers, static_cast<int>(clusters.size())));
-  const int previous = nn::setBlasThreads(threads > 1 ? 1 : nn::blasThreads());
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-  nn::setBlasThreads(previous);
-  if (failure) std::rethrow_exception(failure);
+  const nn::ScopedBlasThreads blas(threads > 1 ? 1 : nn::blasThreads());
+  parallelFor(static_cast<int>(clusters.size()), threads,
+              [&](int i, int) { train_cluster(clusters[i]); });
 }
 
 }  // namespace
