@@ -2,11 +2,13 @@
 // nu adds nu times its gradient (the AdamW step itself is scale-free, so proportionality is
 // checked on the gradient of the first full-batch step), and the float path (features read in
 // place) agrees with the double path (features gathered into a copy), and the members train and
-// score alike on any number of threads.
+// score alike on any number of threads, and a hard partition trains its members on their own
+// segments alone, with the full pass's gradient.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <optional>
+#include <string>
 
 #include "learning/reward_heads.h"
 #include "learning/synthetic_labels_test_support.h"
@@ -16,12 +18,13 @@
 namespace prec::learning {
 namespace {
 
-// Small heads; dropout on (its masks are seeded, so runs with the same seed drop alike).
-RewardHeadConfig smallHeads(int batch) {
+// Small heads; dropout on by default (its masks are seeded, so runs with the same seed drop
+// alike).
+RewardHeadConfig smallHeads(int batch, double dropout = 0.1) {
   RewardHeadConfig c;
   c.ensemble = 2;
   c.hidden = {8, 8};
-  c.dropout = 0.1;
+  c.dropout = dropout;
   c.lr = 1e-3;
   c.weight_decay = 0.0;
   c.batch = batch;
@@ -44,8 +47,11 @@ SyntheticSet twoUsers() {
 constexpr std::uint64_t kHeadSeed = 17, kEpochSeed = 5;
 
 // The gradient of every member of cluster k after one full-batch epoch under omega, stacked.
+// Without dropout: a member passes only its weighted segments through its net, so with dropout
+// the masks of a batch depend on which segments carry weight.
 Eigen::VectorXd firstStepGradient(const SyntheticSet& s, const Eigen::MatrixXd& omega, int k) {
-  RewardHeadsT<double> heads(smallHeads(0), s.data.featureDim(), int(omega.cols()), kHeadSeed);
+  RewardHeadsT<double> heads(smallHeads(0, /*dropout=*/0.0), s.data.featureDim(), int(omega.cols()),
+                             kHeadSeed);
   heads.trainEpoch(s.data, omega, kEpochSeed);
   const nn::EnsembleT<double>& head = heads.head(k);
   Eigen::VectorXd g(head.numParams());
@@ -200,6 +206,51 @@ TEST(RewardHeadsWorkers, EveryThreadCountTrainsAndScoresAlike) {
     // Training moved the heads away from their initial weights.
     RewardHeads fresh(config, s.data.featureDim(), 3, kHeadSeed);
     EXPECT_FALSE(fresh.head(0).member(0).params() == reference[0]);
+  }
+}
+
+// Under a hard partition (nu = 0) a member passes only the segments its cluster's users
+// labelled. The reference is the full pass over every column: the same omega with its zeros
+// replaced by 1e-30, whose labels then go through every net but add nothing a double can hold.
+// From the same parameters both give every member the same gradient, per label and by segment,
+// at one and at two member threads. (Compared on one full-batch step: over many steps the
+// 1e-30 labels give AdamW's scale-free update a nonzero step on parameters whose gradient is
+// otherwise exactly 0, which can open a ReLU that stays shut in the skipping pass.)
+TEST(RewardHeadsMStep, HardPartitionSkipsUnweightedSegmentsWithTheSameGradient) {
+  SyntheticSpec spec;
+  spec.users = 9;
+  spec.labels_per_user = 30;
+  spec.groups = 3;
+  spec.segments = 80;
+  spec.segment_length = 6;
+  spec.feature_dim = 12;
+  spec.seed = 21;
+  const SyntheticSet s = makeSyntheticSet(spec);
+  Eigen::MatrixXd hard = Eigen::MatrixXd::Zero(9, 3);
+  for (int u = 0; u < 9; ++u) hard(u, s.group[u]) = 1.0;
+  const Eigen::MatrixXd full = (hard.array() == 0).select(1e-30, hard);
+  for (SegmentAggregation aggregate : {SegmentAggregation::kNone, SegmentAggregation::kSegments}) {
+    for (int workers : {1, 2}) {
+      RewardHeadConfig config = smallHeads(0, /*dropout=*/0.0);
+      config.aggregate = aggregate;
+      config.workers = workers;
+      RewardHeadsT<double> skipping(config, s.data.featureDim(), 3, kHeadSeed);
+      RewardHeadsT<double> reference(config, s.data.featureDim(), 3, kHeadSeed);
+      const double loss_skipping = skipping.trainEpoch(s.data, hard, kEpochSeed);
+      const double loss_reference = reference.trainEpoch(s.data, full, kEpochSeed);
+      const std::string where =
+          std::string(aggregate == SegmentAggregation::kNone ? "per label" : "by segment") + ", " +
+          std::to_string(workers) + " workers";
+      EXPECT_NEAR(loss_skipping, loss_reference, 1e-12 * std::abs(loss_reference)) << where;
+      for (int k = 0; k < 3; ++k)
+        for (int e = 0; e < config.ensemble; ++e) {
+          const Eigen::VectorXd a = skipping.head(k).member(e).grads();
+          const Eigen::VectorXd b = reference.head(k).member(e).grads();
+          ASSERT_GT(b.norm(), 1e-3) << where;
+          EXPECT_LE((a - b).norm(), 1e-12 * b.norm())
+              << where << ", cluster " << k << " member " << e;
+        }
+    }
   }
 }
 

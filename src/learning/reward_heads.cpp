@@ -115,6 +115,41 @@ void RewardHeadsT<S>::forEachMember(const MemberPass& member, double* sum) {
 }
 
 template <typename S>
+bool RewardHeadsT<S>::skipsUnweighted(const nn::VectorT<S>& w) const {
+  return !hasEncoder() && (w.array() == S(0)).any();
+}
+
+template <typename S>
+double RewardHeadsT<S>::weightedSegmentsPass(nn::MlpT<S>& net, const nn::ConstRefT<S>& x, int t,
+                                             double scale, bool accumulate, MemberScratch& s) {
+  s.kept.clear();
+  for (nn::Index j = 0; j < s.w.size(); ++j)
+    if (s.w[j] != S(0)) s.kept.push_back(static_cast<int>(j));
+  // With nothing weighted, one zero-weight segment gives the zero gradient, so the member still
+  // takes its step (AdamW's decay and moments move as in the full pass).
+  if (s.kept.empty()) s.kept.push_back(0);
+  const int n = static_cast<int>(s.kept.size());
+  const nn::Index cols = static_cast<nn::Index>(n) * t;
+  if (s.x.rows() != x.rows() || s.x.cols() < x.cols()) s.x.resize(x.rows(), x.cols());
+  s.wKept.resize(n);
+  s.yKept.resize(n);
+  for (int i = 0; i < n; ++i) {
+    s.x.middleCols(static_cast<nn::Index>(i) * t, t) =
+        x.middleCols(static_cast<nn::Index>(s.kept[i]) * t, t);
+    s.wKept[i] = s.w[s.kept[i]];
+    s.yKept[i] = s.y[s.kept[i]];
+  }
+  s.score.resize(1, n);
+  s.dScore.resize(1, n);
+  s.dStep.resize(1, cols);
+  nn::segmentMeanForward<S>(net.forwardNoCopy(s.x.leftCols(cols), true), t, s.score);
+  const double loss = summedBceWithLogits<S>(s.score, s.wKept, s.yKept, scale, s.dScore);
+  nn::segmentMeanBackward<S>(s.dScore, t, s.dStep);
+  net.backward(s.dStep, /*inputGrad=*/false, accumulate);
+  return loss;
+}
+
+template <typename S>
 nn::ConstRefT<S> RewardHeadsT<S>::gather(const LabelledSegments& data, const int* segments,
                                          int count) {
   const nn::Index t = data.segment_length, cols = static_cast<nn::Index>(count) * t;
@@ -182,15 +217,21 @@ double RewardHeadsT<S>::trainEpochByLabel(const LabelledSegments& data,
             const int m = order[start + j];
             s.w[j] = static_cast<S>(data.weight[m] * omega(data.user[m], k));
           }
-          s.score.resize(1, b);
-          s.dScore.resize(1, b);
-          s.dStep.resize(1, static_cast<nn::Index>(b) * t);
           nn::MlpT<S>& net = heads_[k].member(e);
-          nn::segmentMeanForward<S>(net.forwardNoCopy(x, true), t, s.score);
-          const double loss = nn::bceWithLogits<S>(s.score, y_, s.w, s.dScore);
-          nn::segmentMeanBackward<S>(s.dScore, t, s.dStep);
-          const nn::ConstRefT<S> dx = net.backward(s.dStep, hasEncoder());
-          if (hasEncoder()) addEncodedGradient(dx, k == 0 && e == 0);
+          double loss = 0;
+          if (skipsUnweighted(s.w)) {
+            s.y = s.w.cwiseProduct(y_);  // the summed form of one label: W = w, Y = w y
+            loss = weightedSegmentsPass(net, x, t, 1.0 / b, /*accumulate=*/false, s);
+          } else {
+            s.score.resize(1, b);
+            s.dScore.resize(1, b);
+            s.dStep.resize(1, static_cast<nn::Index>(b) * t);
+            nn::segmentMeanForward<S>(net.forwardNoCopy(x, true), t, s.score);
+            loss = nn::bceWithLogits<S>(s.score, y_, s.w, s.dScore);
+            nn::segmentMeanBackward<S>(s.dScore, t, s.dStep);
+            const nn::ConstRefT<S> dx = net.backward(s.dStep, hasEncoder());
+            if (hasEncoder()) addEncodedGradient(dx, k == 0 && e == 0);
+          }
           optimizers_[k * e_count + e].step(net);
           return loss;
         },
@@ -242,10 +283,12 @@ double RewardHeadsT<S>::trainEpochBySegment(const LabelledSegments& data,
               s.w[j] = static_cast<S>(sums.weight(k, col));
               s.y[j] = static_cast<S>(sums.target(k, col));
             }
+            nn::MlpT<S>& net = heads_[k].member(e);
+            if (skipsUnweighted(s.w))
+              return weightedSegmentsPass(net, x, t, scale, /*accumulate=*/p0 > 0, s);
             s.score.resize(1, pb);
             s.dScore.resize(1, pb);
             s.dStep.resize(1, static_cast<nn::Index>(pb) * t);
-            nn::MlpT<S>& net = heads_[k].member(e);
             nn::segmentMeanForward<S>(net.forwardNoCopy(x, true), t, s.score);
             const double loss = summedBceWithLogits<S>(s.score, s.w, s.y, scale, s.dScore);
             nn::segmentMeanBackward<S>(s.dScore, t, s.dStep);

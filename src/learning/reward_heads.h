@@ -119,7 +119,21 @@ class RewardHeadsT {
   struct MemberScratch {
     nn::MatrixT<S> score, dScore, dStep;
     nn::VectorT<S> y, w;
+    // The weighted segments of a minibatch (weightedSegmentsPass): their columns and sums.
+    std::vector<int> kept;
+    nn::MatrixT<S> x;
+    nn::VectorT<S> wKept, yKept;
   };
+  // True when a member's minibatch weights s.w contain zeros it can skip (no encoder, whose
+  // gradient needs every column).
+  bool skipsUnweighted(const nn::VectorT<S>& w) const;
+  // One member's forward and backward on the weighted segments of x only (segment j: columns
+  // [j t, (j + 1) t)), in the summed form: s.w, s.y hold W_j and Y_j, the loss is
+  // scale sum_j (W_j softplus(x_j) - Y_j x_j). Under a hard partition (nu = 0) most segments of a
+  // minibatch carry no weight for a member, and their pass would only add exact zeros to its
+  // gradient. Writes the member's gradient (added to it when `accumulate`); returns the loss.
+  double weightedSegmentsPass(nn::MlpT<S>& net, const nn::ConstRefT<S>& x, int t, double scale,
+                              bool accumulate, MemberScratch& s);
   // Runs member(k, e, scratch) for every (cluster k, member e) on `workers` threads and adds
   // the doubles it returns to *sum in (k, e) order, so the sum is the same whatever the threads.
   template <typename MemberPass>
