@@ -46,6 +46,20 @@ SyntheticSet twoUsers() {
 
 constexpr std::uint64_t kHeadSeed = 17, kEpochSeed = 5;
 
+// Users in three groups.
+SyntheticSet threeGroups(int users, int labels_per_user, int segments, int segment_length,
+                         int feature_dim, std::uint64_t seed) {
+  SyntheticSpec spec;
+  spec.users = users;
+  spec.labels_per_user = labels_per_user;
+  spec.groups = 3;
+  spec.segments = segments;
+  spec.segment_length = segment_length;
+  spec.feature_dim = feature_dim;
+  spec.seed = seed;
+  return makeSyntheticSet(spec);
+}
+
 // The gradient of every member of cluster k after one full-batch epoch under omega, stacked.
 // Without dropout: a member passes only its weighted segments through its net, so with dropout
 // the masks of a batch depend on which segments carry weight.
@@ -158,15 +172,8 @@ TEST(RewardHeadsPrecision, FloatAndDoubleAgree) {
 // (the member threads run one BLAS thread each; OpenBLAS on two threads splits some sums, so
 // it rounds differently), and OpenBLAS's own thread count is back to what it was.
 TEST(RewardHeadsWorkers, EveryThreadCountTrainsAndScoresAlike) {
-  SyntheticSpec spec;
-  spec.users = 6;
-  spec.labels_per_user = 40;
-  spec.groups = 3;
-  spec.segments = 60;
-  spec.segment_length = 10;
-  spec.feature_dim = 24;
-  spec.seed = 9;
-  const SyntheticSet s = makeSyntheticSet(spec);
+  const SyntheticSet s = threeGroups(/*users=*/6, /*labels_per_user=*/40, /*segments=*/60,
+                                     /*segment_length=*/10, /*feature_dim=*/24, /*seed=*/9);
   Eigen::MatrixXd omega = Eigen::MatrixXd::Constant(6, 3, 0.05);
   for (int u = 0; u < 6; ++u) omega(u, s.group[u]) = 1.0;
   for (SegmentAggregation aggregate : {SegmentAggregation::kNone, SegmentAggregation::kSegments}) {
@@ -217,15 +224,8 @@ TEST(RewardHeadsWorkers, EveryThreadCountTrainsAndScoresAlike) {
 // 1e-30 labels give AdamW's scale-free update a nonzero step on parameters whose gradient is
 // otherwise exactly 0, which can open a ReLU that stays shut in the skipping pass.)
 TEST(RewardHeadsMStep, HardPartitionSkipsUnweightedSegmentsWithTheSameGradient) {
-  SyntheticSpec spec;
-  spec.users = 9;
-  spec.labels_per_user = 30;
-  spec.groups = 3;
-  spec.segments = 80;
-  spec.segment_length = 6;
-  spec.feature_dim = 12;
-  spec.seed = 21;
-  const SyntheticSet s = makeSyntheticSet(spec);
+  const SyntheticSet s = threeGroups(/*users=*/9, /*labels_per_user=*/30, /*segments=*/80,
+                                     /*segment_length=*/6, /*feature_dim=*/12, /*seed=*/21);
   Eigen::MatrixXd hard = Eigen::MatrixXd::Zero(9, 3);
   for (int u = 0; u < 9; ++u) hard(u, s.group[u]) = 1.0;
   const Eigen::MatrixXd full = (hard.array() == 0).select(1e-30, hard);
