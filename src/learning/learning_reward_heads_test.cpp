@@ -6,9 +6,11 @@
 // segments alone, with the full pass's gradient.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "learning/reward_heads.h"
 #include "learning/synthetic_labels_test_support.h"
@@ -220,12 +222,17 @@ TEST(RewardHeadsWorkers, EveryThreadCountTrainsAndScoresAlike) {
 // labelled. The reference is the full pass over every column: the same omega with its zeros
 // replaced by 1e-30, whose labels then go through every net but add nothing a double can hold.
 // From the same parameters both give every member the same gradient, per label and by segment,
-// at one and at two member threads. (Compared on one full-batch step: over many steps the
+// at one and at two member threads; by segment the full batch spans two passes of at most 256
+// segments, so the second pass adds to the first's gradient. (Compared on one full-batch step:
+// over many steps the
 // 1e-30 labels give AdamW's scale-free update a nonzero step on parameters whose gradient is
 // otherwise exactly 0, which can open a ReLU that stays shut in the skipping pass.)
 TEST(RewardHeadsMStep, HardPartitionSkipsUnweightedSegmentsWithTheSameGradient) {
-  const SyntheticSet s = threeGroups(/*users=*/9, /*labels_per_user=*/30, /*segments=*/80,
+  const SyntheticSet s = threeGroups(/*users=*/9, /*labels_per_user=*/60, /*segments=*/600,
                                      /*segment_length=*/6, /*feature_dim=*/12, /*seed=*/21);
+  std::vector<bool> labelled(600, false);
+  for (int m = 0; m < s.data.numLabels(); ++m) labelled[s.data.segment[m]] = true;
+  ASSERT_GT(std::count(labelled.begin(), labelled.end(), true), 256);
   Eigen::MatrixXd hard = Eigen::MatrixXd::Zero(9, 3);
   for (int u = 0; u < 9; ++u) hard(u, s.group[u]) = 1.0;
   const Eigen::MatrixXd full = (hard.array() == 0).select(1e-30, hard);
