@@ -1,13 +1,17 @@
 // `prec spr train`: SPR encoder pretraining on a pool (src/learning/spr). Thin: parsing and
 // printing only. Prints the loss curve, saves the frozen encoder, and reports the size of
 // the feature cache over all of the pool's segments.
+// `prec spr probe`: how much of the descriptors phi a linear read-out of a frozen encoder's
+// segment features recovers on held-out segments (src/eval/feature_probe).
 #include <chrono>
 #include <cstdio>
 
 #include "command.h"
 #include "data/pool.h"
+#include "eval/feature_probe.h"
 #include "learning/spr.h"
 #include "learning/spr_features.h"
+#include "users/descriptors.h"
 #include "util/config.h"
 #include "util/error.h"
 #include "util/progress.h"
@@ -19,7 +23,11 @@ const char* kUsage =
     "usage: prec spr train --pool FILE --out encoder.bin [--config FILE] [--config-dir DIR]\n"
     "                      [--epochs N] [--seed S] [--quiet]\n"
     "  --config  run config whose spr: section is read (default DIR/paper.yaml, DIR = ./config\n"
-    "            or the installed share/prec/config)\n";
+    "            or the installed share/prec/config)\n"
+    "       prec spr probe --pool FILE --encoder FILE [--seed 0] [--ridge 1] [--config-dir DIR]\n"
+    "  held-out R^2 of each descriptor from a ridge fit on the segment means of the encoder's\n"
+    "  features, against the same fit on the segment means of (s, a) and of (s, a) with their\n"
+    "  squares; the segments split in halves by episode with --seed (a markdown table)\n";
 
 int train(const Flags& f) {
   const std::string poolPath = f.require("pool"), out = f.require("out");
@@ -59,16 +67,41 @@ int train(const Flags& f) {
   return 0;
 }
 
+int probe(const Flags& f) {
+  const std::string poolPath = f.require("pool"), encoderPath = f.require("encoder");
+  const double ridge = f.getDouble("ridge", 1.0);
+  const long long seed = f.getInt("seed", 0);
+  if (seed < 0) throw Error(msg("flag --seed ", seed, ": must be >= 0"));
+  const data::Pool pool = data::loadPool(poolPath);
+  learning::Encoder encoder = learning::Encoder::load(encoderPath);
+  if (encoder.obsDim() != pool.obs_dim || encoder.actDim() != pool.act_dim)
+    throw Error(msg("flag --encoder ", encoderPath, ": encodes obs ", encoder.obsDim(), " / act ",
+                    encoder.actDim(), ", the pool ", poolPath, " has ", pool.obs_dim, " / ",
+                    pool.act_dim));
+  const users::DescriptorConfig descriptors = users::descriptorConfig(
+      users::descriptorsConfigFrom(
+          Config::load(configDir(f) + "/descriptors.yaml").section("descriptors")),
+      pool.env);
+  const eval::DescriptorProbe p =
+      eval::probeDescriptors(pool, encoder, descriptors, static_cast<std::uint64_t>(seed), ridge);
+  std::printf("%s", eval::formatProbe(p).c_str());
+  return 0;
+}
+
 int runSpr(const std::vector<std::string>& args) {
-  if (args.size() < 2 || args[1] != "train") {
-    std::fprintf(stderr, "%s", kUsage);
-    return 2;
-  }
-  return train(Flags(args, 2, {"pool", "out", "config", "config-dir", "epochs", "seed", "quiet"}));
+  if (args.size() >= 2 && args[1] == "train")
+    return train(
+        Flags(args, 2, {"pool", "out", "config", "config-dir", "epochs", "seed", "quiet"}));
+  if (args.size() >= 2 && args[1] == "probe")
+    return probe(Flags(args, 2, {"pool", "encoder", "seed", "ridge", "config-dir"}));
+  std::fprintf(stderr, "%s", kUsage);
+  return 2;
 }
 
 const bool kRegistered = registerCommand(
-    {"spr", "pretrain the SPR encoder on a pool (loss curve, encoder file)", &runSpr, kUsage});
+    {"spr",
+     "pretrain the SPR encoder on a pool (loss curve, encoder file); probe what it carries of phi",
+     &runSpr, kUsage});
 
 }  // namespace
 }  // namespace prec::cli

@@ -36,10 +36,15 @@ std::vector<std::vector<int>> labelsByUser(const LabelledSegments& data) {
 }
 
 Eigen::MatrixXd segmentMeanFeatures(const LabelledSegments& data) {
-  const int s = data.numSegments(), t = data.segment_length;
-  Eigen::MatrixXd out(s, data.featureDim());
+  return segmentMeans(data.features, data.segment_length);
+}
+
+Eigen::MatrixXd segmentMeans(const nn::Matrix& per_step, int segment_length) {
+  const int t = segment_length;
+  const auto s = static_cast<int>(t > 0 ? per_step.cols() / t : 0);
+  Eigen::MatrixXd out(s, per_step.rows());
   for (int j = 0; j < s; ++j)
-    out.row(j) = data.features.middleCols(static_cast<Eigen::Index>(j) * t, t)
+    out.row(j) = per_step.middleCols(static_cast<Eigen::Index>(j) * t, t)
                      .cast<double>()
                      .rowwise()
                      .mean()

@@ -37,5 +37,7 @@ std::vector<std::vector<int>> labelsByUser(const LabelledSegments& data);
 
 // S x feature_dim: the mean over its T steps of each segment's features.
 Eigen::MatrixXd segmentMeanFeatures(const LabelledSegments& data);
+// The same for any per-step matrix in that layout: row s is the mean of columns [s*T, s*T + T).
+Eigen::MatrixXd segmentMeans(const nn::Matrix& per_step, int segment_length);
 
 }  // namespace prec::learning
