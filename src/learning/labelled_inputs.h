@@ -1,7 +1,7 @@
 #pragma once
 // From labels to the learner's input: every distinct labelled pool segment once, with its
-// frozen SPR features, and the labels pointing at them. Shared by the pipeline and the
-// clustering experiment, so both see the same segments in the same order.
+// frozen SPR features (and its raw per-step (s, a)), and the labels pointing at them. Shared by the
+// pipeline and the clustering experiment, so both see the same segments in the same order.
 #include <cstdint>
 #include <vector>
 

@@ -14,6 +14,9 @@ void validate(const LabelledSegments& data) {
   if (data.features.cols() % data.segment_length != 0)
     throw Error(msg("labelled segments: ", data.features.cols(),
                     " feature columns is not a multiple of segment_length ", data.segment_length));
+  if (data.inputs.size() > 0 && data.inputs.cols() != data.features.cols())
+    throw Error(msg("labelled segments: ", data.inputs.cols(), " input columns but ",
+                    data.features.cols(), " feature columns"));
   const int s = data.numSegments();
   for (std::size_t i = 0; i < l; ++i) {
     if (data.user[i] < 0 || data.user[i] >= data.num_users)

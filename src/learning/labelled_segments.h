@@ -17,6 +17,10 @@ struct LabelledSegments {
   int segment_length = 0;  // T
   // feature_dim x (S * T), column s*T + t = step t of segment s (nn's column-per-sample).
   nn::Matrix features;
+  // (obs_dim + act_dim) x (S * T), the same layout: each step's raw [s; a]. Filled by
+  // labelledSegmentsFrom (empty where segments are built otherwise); only PREC+'s
+  // `features: spr+input-moments` reads it.
+  nn::Matrix inputs;
   std::vector<int> user;      // per label: user row
   std::vector<int> segment;   // per label: segment index s into `features`
   std::vector<float> value;   // per label: 0, 0.5 or 1

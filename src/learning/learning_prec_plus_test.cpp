@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "learning/baselines/clustering_method.h"
 #include "learning/learning_test_config.h"
@@ -107,6 +109,62 @@ TEST(PrecPlus, RestartsKeepTheHighestFinalElbo) {
   }
 }
 
+TEST(PrecPlus, InputMomentsAreZScoredInputsAndTheirSquares) {
+  LabelledSegments d;
+  d.num_users = 1;
+  d.segment_length = 2;
+  d.features.resize(1, 4);  // two segments of two steps
+  d.features << 0.5f, -1.0f, 2.0f, 0.0f;
+  d.inputs.resize(2, 4);
+  d.inputs << 1, 3, 5, 7,  // mean 4, std sqrt(5)
+      2, 2, 2, 2;          // constant: carries nothing
+  d.user = {0, 0};
+  d.segment = {0, 1};
+  d.value = {1.0f, 0.0f};
+  d.weight = {1.0f, 1.0f};
+  const LabelledSegments x = withInputMoments(d);
+  ASSERT_EQ(x.featureDim(), 5);
+  EXPECT_EQ(x.features.row(0), d.features.row(0));
+  const float z0 = static_cast<float>(-3.0 / std::sqrt(5.0));
+  EXPECT_NEAR(x.features(1, 0), z0, 1e-6);
+  EXPECT_NEAR(x.features(1, 3), -z0, 1e-6);
+  EXPECT_NEAR(x.features(1, 1) + x.features(1, 2), 0.0, 1e-6);
+  EXPECT_TRUE(x.features.row(2).isZero());
+  EXPECT_NEAR(x.features(3, 0), z0 * z0, 1e-6);
+  EXPECT_NEAR(x.features(3, 1), 0.2, 1e-6);
+  EXPECT_TRUE(x.features.row(4).isZero());
+  EXPECT_EQ(x.inputs.size(), 0);
+  EXPECT_EQ(x.segment, d.segment);
+  EXPECT_EQ(x.value, d.value);
+  // Segments built without their (s, a) cannot be extended.
+  d.inputs.resize(0, 0);
+  EXPECT_THROW(withInputMoments(d), Error);
+}
+
+// With the group signal only in the inputs (two noise rows stand for the SPR features), the
+// moments let PREC+ find the groups that it cannot find from the features alone.
+TEST(PrecPlus, InputMomentsCarryWhatTheFeaturesLack) {
+  const SyntheticSet s = threeGroups();
+  LabelledSegments noise = s.data;
+  noise.inputs = s.data.features;
+  noise.features.resize(2, s.data.features.cols());
+  std::mt19937 rng(9);
+  std::normal_distribution<float> n(0.0f, 1.0f);
+  for (Eigen::Index i = 0; i < noise.features.size(); ++i) noise.features.data()[i] = n(rng);
+  const ClusteringInputs in{&noise, nullptr};
+  const std::vector<int> z_spr = makeClusteringMethod(
+      "PREC+", clusteringConfigFrom(paperConfig(kSmallSchedule)))->cluster(in, 3, 1);
+  Config moments = paperConfig(kSmallSchedule);
+  moments.overlay(Config::parse("{prec_plus: {features: spr+input-moments}}", "test"));
+  const std::vector<int> z_moments =
+      makeClusteringMethod("PREC+", clusteringConfigFrom(moments))->cluster(in, 3, 1);
+  const double ri_spr = randIndex(z_spr, s.group), ri_moments = randIndex(z_moments, s.group);
+  std::printf("rand index: SPR features only %.3f, with input moments %.3f\n", ri_spr, ri_moments);
+  // Measured: 0.485 (chance) and 0.894 (the squares add 16 uninformative rows).
+  EXPECT_LT(ri_spr, 0.6);
+  EXPECT_GE(ri_moments, 0.85);
+}
+
 TEST(PrecPlus, ConfigErrorsNameTheKey) {
   const PrecPlusConfig c = precPlusConfigFrom(paperConfig().section("prec_plus"));
   EXPECT_EQ(c.init, kLinearFitInit);
@@ -117,6 +175,9 @@ TEST(PrecPlus, ConfigErrorsNameTheKey) {
   EXPECT_NE(errorOf("{prec_plus: {lr: -1}}").find("prec_plus.lr"), std::string::npos);
   EXPECT_NE(errorOf("{prec_plus: {init: PREC}}").find("prec_plus.init"), std::string::npos);
   EXPECT_NE(errorOf("{prec_plus: {batch: many}}").find("prec_plus.batch"), std::string::npos);
+  EXPECT_NE(errorOf("{prec_plus: {features: raw}}").find("prec_plus.features: raw is not spr"),
+            std::string::npos)
+      << errorOf("{prec_plus: {features: raw}}");
   try {
     precPlusConfigFrom(
         Config::parse("{prec_plus: {init: linear-fit}}", "inline").section("prec_plus"));

@@ -26,7 +26,10 @@ PrecPlusConfig precPlusConfigFrom(const ConfigSection& section) {
   c.lr = section.get<double>("lr");
   c.batch = section.get<int>("batch");
   c.restarts = section.get<int>("restarts");
+  c.features = section.get<std::string>("features");
   section.rejectUnknown();
+  if (c.features != kSprFeatures && c.features != kSprAndInputMoments)
+    section.fail("features", msg("is not ", kSprFeatures, " or ", kSprAndInputMoments));
   if (c.init == "PREC" || c.init == "PREC+")
     section.fail("init", "cannot initialise PREC+ (name linear-fit or a baseline)");
   if (!(c.init_l2 > 0)) section.fail("init_l2", "is not > 0");
@@ -103,12 +106,18 @@ class PrecPlusClustering : public ClusteringMethod {
         plus_.init == kLinearFitInit
             ? std::make_unique<LinearFitInit>(plus_.init_l2, config_.baselines.kmeans_restarts)
             : makeClusteringMethod(plus_.init, config_);
+    const LabelledSegments* data = in.data;
+    LabelledSegments extended;
+    if (plus_.features == kSprAndInputMoments) {
+      extended = withInputMoments(*in.data);
+      data = &extended;
+    }
     restart_elbo_.clear();
     double best = -std::numeric_limits<double>::infinity();
     for (int r = 0; r < plus_.restarts; ++r) {
       const std::uint64_t run_seed =
           r == 0 ? seed : nn::deriveSeed(seed, kStreamRestart + static_cast<std::uint64_t>(r));
-      PrecFit fit = fitPrec(*in.data, k, run_seed, heads_, config_.em, *init);
+      PrecFit fit = fitPrec(*data, k, run_seed, heads_, config_.em, *init);
       const double elbo = fit.em.elbo_log.back().elbo;  // the final E-step's F_nu
       restart_elbo_.push_back(elbo);
       if (elbo > best) {  // ties keep the earlier restart
@@ -148,6 +157,24 @@ const bool kRegistered = registerClusteringMethod(
     "PREC+", [](const ClusteringConfig& c) { return std::make_unique<PrecPlusClustering>(c); });
 
 }  // namespace
+
+LabelledSegments withInputMoments(const LabelledSegments& data) {
+  validate(data);
+  if (data.inputs.size() == 0)
+    throw Error(msg("PREC+ features: ", kSprAndInputMoments,
+                    " needs each step's (s, a) (labelledSegmentsFrom fills them)"));
+  const Eigen::MatrixXd x = data.inputs.cast<double>();
+  const Eigen::VectorXd mean = x.rowwise().mean();
+  Eigen::VectorXd inv_std = (x.colwise() - mean).array().square().rowwise().mean().sqrt();
+  for (Eigen::Index r = 0; r < inv_std.size(); ++r)
+    inv_std(r) = inv_std(r) > 1e-12 ? 1.0 / inv_std(r) : 0.0;
+  const nn::Matrix z = ((x.colwise() - mean).array().colwise() * inv_std.array()).cast<float>();
+  LabelledSegments out = data;
+  out.inputs.resize(0, 0);
+  out.features.resize(data.features.rows() + 2 * z.rows(), data.features.cols());
+  out.features << data.features, z, z.array().square().matrix();
+  return out;
+}
 
 Eigen::MatrixXd linearFitWeights(const LabelledSegments& data, double l2) {
   validate(data);
