@@ -152,8 +152,9 @@ TEST(PrecPlus, InputMomentsCarryWhatTheFeaturesLack) {
   std::normal_distribution<float> n(0.0f, 1.0f);
   for (Eigen::Index i = 0; i < noise.features.size(); ++i) noise.features.data()[i] = n(rng);
   const ClusteringInputs in{&noise, nullptr};
-  const std::vector<int> z_spr = makeClusteringMethod(
-      "PREC+", clusteringConfigFrom(paperConfig(kSmallSchedule)))->cluster(in, 3, 1);
+  const std::vector<int> z_spr =
+      makeClusteringMethod("PREC+", clusteringConfigFrom(paperConfig(kSmallSchedule)))
+          ->cluster(in, 3, 1);
   Config moments = paperConfig(kSmallSchedule);
   moments.overlay(Config::parse("{prec_plus: {features: spr+input-moments}}", "test"));
   const std::vector<int> z_moments =
