@@ -72,6 +72,7 @@ TEST(FeatureProbe, BadArgumentsNameWhatIsWrong) {
   EXPECT_THROW(ridgeHeldOutR2(x.topRows(1), y.topRows(1), x, y, 1.0), Error);
   try {
     ridgeHeldOutR2(x, y, x, y, -2.0);
+    FAIL() << "a negative ridge was accepted";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("ridge -2"), std::string::npos) << e.what();
   }

@@ -163,6 +163,9 @@ LabelledSegments withInputMoments(const LabelledSegments& data) {
   if (data.inputs.size() == 0)
     throw Error(msg("PREC+ features: ", kSprAndInputMoments,
                     " needs each step's (s, a) (labelledSegmentsFrom fills them)"));
+  // Rows, not columns, so standardizeColumns would need two transposes of a (obs + act) x S*T
+  // matrix; its divide also differs from this multiply by an ulp, which would move the stored
+  // moments runs.
   const Eigen::MatrixXd x = data.inputs.cast<double>();
   const Eigen::VectorXd mean = x.rowwise().mean();
   Eigen::VectorXd inv_std = (x.colwise() - mean).array().square().rowwise().mean().sqrt();
