@@ -40,7 +40,7 @@ prec_plus:                # ours, beyond the seed: PREC+, PREC with our changes 
   lr: 1.0e-3              # ours, beyond the seed: heads' AdamW learning rate (PREC: reward_heads.lr)
   batch: 256              # ours, beyond the seed: heads' minibatch (PREC: reward_heads.batch)
   restarts: 1             # ours, beyond the seed: independent fits, the highest final leaky ELBO kept
-  features: spr           # ours, beyond the seed: spr | spr+input-moments (each step's z-scored (s, a) and their squares beside the SPR features, for the linear fits and the heads)
+  features: spr           # ours, beyond the seed: spr | spr+input-moments (each step's z-scored (s, a) and their squares beside the SPR features, for the linear fits and the heads) | spr+input-moments+step-differences (and each step's squared change of those from the previous step)
 reward_models:            # ours: the welfare baselines' reward models; the seed gives no settings (docs/reward-models.md)
   # Pooled: one reward_heads: ensemble on every label
   pooled_epochs: 30       # PREC's head epochs: em.init_epochs + em.iterations x em.epochs_per_iteration

@@ -26,8 +26,9 @@ const char* kUsage =
     "            or the installed share/prec/config)\n"
     "       prec spr probe --pool FILE --encoder FILE [--seed 0] [--ridge 1] [--config-dir DIR]\n"
     "  held-out R^2 of each descriptor from a ridge fit on the segment means of the encoder's\n"
-    "  features, against the same fit on the segment means of (s, a) and of (s, a) with their\n"
-    "  squares; the segments split in halves by episode with --seed (a markdown table)\n";
+    "  features, against the same fit on the segment means of (s, a), of (s, a) with their\n"
+    "  squares, and with their squared step differences as well; the segments split in halves\n"
+    "  by episode with --seed (a markdown table)\n";
 
 int train(const Flags& f) {
   const std::string poolPath = f.require("pool"), out = f.require("out");

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "eval/feature_probe.h"
@@ -89,7 +90,7 @@ TEST(FeatureProbe, SegmentMeansAreTheMeansOfTheirSteps) {
   using users::testing::HopperSegment;
   const data::Pool pool =
       users::testing::hopperPool({HopperSegment(0.1, 0.5, 2.0), HopperSegment(0.3, -1.0, 1.0)});
-  const Eigen::MatrixXd m = segmentMeanInputs(pool, true);
+  const Eigen::MatrixXd m = segmentMeanInputs(pool, InputStatistics::kMeansAndSquares);
   ASSERT_EQ(m.rows(), 2);
   ASSERT_EQ(m.cols(), 28);
   EXPECT_NEAR(m(0, 0), 1.25, 1e-6);      // height
@@ -98,7 +99,14 @@ TEST(FeatureProbe, SegmentMeansAreTheMeansOfTheirSteps) {
   EXPECT_NEAR(m(0, 14 + 8), 4.0, 1e-5);  // its square
   EXPECT_NEAR(m(1, 11), -1.0, 1e-6);     // the first action
   EXPECT_NEAR(m(1, 14 + 11), 1.0, 1e-6);
-  EXPECT_EQ(segmentMeanInputs(pool, false).cols(), 14);
+  EXPECT_EQ(segmentMeanInputs(pool, InputStatistics::kMeans).cols(), 14);
+  const Eigen::MatrixXd d = segmentMeanInputs(pool, InputStatistics::kSquaresAndDifferences);
+  ASSERT_EQ(d.cols(), 42);
+  EXPECT_TRUE(d.leftCols(28).isApprox(m));
+  EXPECT_NEAR(d(0, 28 + 8), 16.0, 1e-5);  // (+2 - -2)^2 at every one of the 49 pairs
+  EXPECT_NEAR(d(1, 28 + 8), 4.0, 1e-5);   // (+1 - -1)^2
+  EXPECT_NEAR(d(0, 28 + 0), 0.0, 1e-9);   // constant height
+  EXPECT_NEAR(d(1, 28 + 11), 0.0, 1e-9);  // constant action
 }
 
 // Hopper segments with pitch and action in [0, 0.2], one episode each: posture phi = 1 / (1 +
@@ -126,6 +134,37 @@ TEST(FeatureProbe, ReadsNearLinearDescriptorsOffSegmentMeans) {
   EXPECT_GT(p.spr_and_moments[1], 0.99);
   for (const double r : p.spr) EXPECT_LE(r, 1.0);
   EXPECT_NE(formatProbe(p).find("| posture"), std::string::npos) << formatProbe(p);
+}
+
+// Hopper segments whose joint rates mix a slow swing (weight 1 - m) with step-to-step jitter
+// (weight m, m uniform in [0, 1]): gait regularity moves with m while the rates' mean and
+// variance stay alike, so only the step differences carry it.
+TEST(FeatureProbe, StepDifferencesCarryGaitRegularity) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<users::testing::HopperSegment> segs;
+  for (int s = 0; s < 60; ++s) {
+    users::testing::HopperSegment seg(0.1, 0.5, 1.0);
+    const double m = u(rng), phase = 6.283185 * u(rng);
+    for (int t = 0; t < seg.length; ++t) {
+      const double swing = std::sqrt(2.0) * std::cos(6.283185 * t / 25.0 + phase);
+      const double rate = (1 - m) * swing + m * (t % 2 ? -1.0 : 1.0);
+      for (int j = 0; j < 3; ++j) seg.obs[t * 11 + 8 + j] = static_cast<float>(rate);
+    }
+    segs.push_back(seg);
+  }
+  data::Pool pool = users::testing::hopperPool(segs);
+  for (const std::int64_t start : pool.segment_starts) pool.episodes.push_back({start, 50});
+  pool.next_observations = pool.observations;
+  nn::Mlp net(nn::MlpConfig{{14, 16, 8}}, 21);
+  learning::Encoder encoder(net, nn::Vector::Zero(14), nn::Vector::Ones(14), 11, 3);
+  users::DescriptorConfig params = users::testing::unitParams("hopper");
+  params.names = {"energy", "posture", "gait"};
+  const DescriptorProbe p = probeDescriptors(pool, encoder, params, 4, 1e-6);
+  std::printf("gait R^2: squares %.3f, with step differences %.3f\n", p.input_moments[2],
+              p.step_differences[2]);
+  EXPECT_GT(p.step_differences[2], 0.9) << formatProbe(p);
+  EXPECT_LT(p.input_moments[2], p.step_differences[2] - 0.2) << formatProbe(p);
 }
 
 }  // namespace

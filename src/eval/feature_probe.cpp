@@ -11,11 +11,14 @@
 
 namespace prec::eval {
 
-Eigen::MatrixXd segmentMeanInputs(const data::Pool& pool, bool squares) {
+Eigen::MatrixXd segmentMeanInputs(const data::Pool& pool, InputStatistics statistics) {
   const int dim = pool.obs_dim + pool.act_dim, t_len = pool.segment_length;
+  const int blocks = statistics == InputStatistics::kMeans             ? 1
+                     : statistics == InputStatistics::kMeansAndSquares ? 2
+                                                                       : 3;
   const auto s_count = static_cast<Eigen::Index>(pool.segment_starts.size());
-  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(s_count, squares ? 2 * dim : dim);
-  Eigen::VectorXd step(dim);
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(s_count, blocks * dim);
+  Eigen::VectorXd step(dim), previous(dim);
   for (Eigen::Index s = 0; s < s_count; ++s) {
     const auto start = static_cast<std::size_t>(pool.segment_starts[std::size_t(s)]);
     if (start + std::size_t(t_len) > pool.size())
@@ -26,11 +29,16 @@ Eigen::MatrixXd segmentMeanInputs(const data::Pool& pool, bool squares) {
       const float* a = pool.act(start + std::size_t(t));
       for (int c = 0; c < pool.obs_dim; ++c) step(c) = o[c];
       for (int c = 0; c < pool.act_dim; ++c) step(pool.obs_dim + c) = a[c];
-      out.row(s).head(dim) += step.transpose();
-      if (squares) out.row(s).tail(dim) += step.array().square().matrix().transpose();
+      out.row(s).head(dim) += step.transpose() / double(t_len);
+      if (blocks >= 2)
+        out.row(s).segment(dim, dim) += step.array().square().matrix().transpose() / double(t_len);
+      if (blocks == 3 && t > 0)
+        out.row(s).tail(dim) +=
+            (step - previous).array().square().matrix().transpose() / double(t_len - 1);
+      previous = step;
     }
   }
-  return out / double(t_len);
+  return out;
 }
 
 std::vector<double> ridgeHeldOutR2(const Eigen::MatrixXd& x_fit, const Eigen::MatrixXd& y_fit,
@@ -83,7 +91,7 @@ DescriptorProbe probeDescriptors(const data::Pool& pool, learning::Encoder& enco
   const users::SegmentHalves halves = users::splitSegmentsByEpisode(pool, seed);
   const learning::SprTransitions transitions = learning::poolTransitions(pool);
   struct Side {
-    Eigen::MatrixXd phi, spr, inputs, moments, both;
+    Eigen::MatrixXd phi, spr, inputs, moments, both, differences, everything;
   };
   const auto side = [&](const data::Pool& half) {
     Side s{users::describePool(half, descriptors),
@@ -92,11 +100,15 @@ DescriptorProbe probeDescriptors(const data::Pool& pool, learning::Encoder& enco
                                            half.segment_starts, half.segment_length)
                    .features,
                half.segment_length),
-           segmentMeanInputs(half, false),
-           segmentMeanInputs(half, true),
+           segmentMeanInputs(half, InputStatistics::kMeans),
+           segmentMeanInputs(half, InputStatistics::kMeansAndSquares),
+           {},
+           segmentMeanInputs(half, InputStatistics::kSquaresAndDifferences),
            {}};
     s.both.resize(s.spr.rows(), s.spr.cols() + s.moments.cols());
     s.both << s.spr, s.moments;
+    s.everything.resize(s.spr.rows(), s.spr.cols() + s.differences.cols());
+    s.everything << s.spr, s.differences;
     return s;
   };
   const Side fit = side(halves.fit), check = side(halves.check);
@@ -111,6 +123,10 @@ DescriptorProbe probeDescriptors(const data::Pool& pool, learning::Encoder& enco
   p.inputs = asArray(ridgeHeldOutR2(fit.inputs, fit.phi, check.inputs, check.phi, ridge));
   p.input_moments = asArray(ridgeHeldOutR2(fit.moments, fit.phi, check.moments, check.phi, ridge));
   p.spr_and_moments = asArray(ridgeHeldOutR2(fit.both, fit.phi, check.both, check.phi, ridge));
+  p.step_differences =
+      asArray(ridgeHeldOutR2(fit.differences, fit.phi, check.differences, check.phi, ridge));
+  p.everything =
+      asArray(ridgeHeldOutR2(fit.everything, fit.phi, check.everything, check.phi, ridge));
   return p;
 }
 
@@ -119,13 +135,14 @@ std::string formatProbe(const DescriptorProbe& p) {
   o << "held-out R^2 of phi, " << p.env << ": ridge " << p.ridge << " on z-scored segment means, "
     << p.fit_segments << " fit / " << p.check_segments << " check segments (split by episode, seed "
     << p.seed << ")\n\n"
-    << "| descriptor | SPR features | (s, a) | (s, a) and squares | all three |\n"
-    << "|---|---|---|---|---|\n";
-  char line[160];
+    << "| descriptor | SPR features | (s, a) | (s, a) and squares | SPR, (s, a) and squares | "
+       "(s, a), squares and squared step differences | all |\n"
+    << "|---|---|---|---|---|---|---|\n";
+  char line[200];
   for (int c = 0; c < 3; ++c) {
-    std::snprintf(line, sizeof line, "| %s | %.3f | %.3f | %.3f | %.3f |\n",
+    std::snprintf(line, sizeof line, "| %s | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
                   p.descriptors[c].c_str(), p.spr[c], p.inputs[c], p.input_moments[c],
-                  p.spr_and_moments[c]);
+                  p.spr_and_moments[c], p.step_differences[c], p.everything[c]);
     o << line;
   }
   return o.str();

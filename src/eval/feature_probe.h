@@ -24,9 +24,15 @@
 
 namespace prec::eval {
 
-// Row s: the mean over segment s's steps of [obs, act], and with `squares` also of their
-// element-wise squares appended (S x (obs + act) or S x 2 (obs + act)).
-Eigen::MatrixXd segmentMeanInputs(const data::Pool& pool, bool squares);
+// Which segment statistics of the raw (s, a) segmentMeanInputs returns.
+enum class InputStatistics {
+  kMeans,                  // the mean over the segment's steps of [obs, act]
+  kMeansAndSquares,        // and of their element-wise squares
+  kSquaresAndDifferences,  // and of the squared step differences (x_t - x_{t-1})^2, t >= 1
+};
+// Row s: segment s's statistics, blocks in the order above (S x (obs + act) times 1, 2 or 3).
+// The step differences are averaged over the segment's T - 1 consecutive pairs.
+Eigen::MatrixXd segmentMeanInputs(const data::Pool& pool, InputStatistics statistics);
 
 // Ridge regression of every column of y on x with an intercept, fitted on (x_fit, y_fit), the
 // columns of x z-scored with the fit rows' mean and std (a constant column is left at 0), the
@@ -38,7 +44,7 @@ std::vector<double> ridgeHeldOutR2(const Eigen::MatrixXd& x_fit, const Eigen::Ma
                                    const Eigen::MatrixXd& x_check, const Eigen::MatrixXd& y_check,
                                    double ridge);
 
-// One pool's probe: held-out R^2 of each descriptor from four feature sets.
+// One pool's probe: held-out R^2 of each descriptor from six feature sets.
 struct DescriptorProbe {
   std::string env;
   std::array<std::string, 3> descriptors;
@@ -46,8 +52,11 @@ struct DescriptorProbe {
   std::uint64_t seed = 0;
   double ridge = 0;
   // R^2 per descriptor from the segment means of: the SPR features; (s, a); (s, a) and their
-  // squares; all of those together.
-  std::array<double, 3> spr{}, inputs{}, input_moments{}, spr_and_moments{};
+  // squares; SPR features, (s, a) and squares together; (s, a), squares and squared step
+  // differences (the dynamics a per-step read-out of (s, a) cannot see); all of those together
+  // (what PREC+ with features: spr+input-moments+step-differences gives its heads).
+  std::array<double, 3> spr{}, inputs{}, input_moments{}, spr_and_moments{}, step_differences{},
+      everything{};
 };
 
 // The probe of `encoder` on `pool`: the segments split in halves by episode with `seed`,

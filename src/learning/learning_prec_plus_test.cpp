@@ -136,6 +136,15 @@ TEST(PrecPlus, InputMomentsAreZScoredInputsAndTheirSquares) {
   EXPECT_EQ(x.inputs.size(), 0);
   EXPECT_EQ(x.segment, d.segment);
   EXPECT_EQ(x.value, d.value);
+  // The step differences: (2 / sqrt 5)^2 within a segment, 0 at each segment's first step.
+  const LabelledSegments xd = withInputMoments(d, true);
+  ASSERT_EQ(xd.featureDim(), 7);
+  EXPECT_EQ(xd.features.topRows(5), x.features);
+  EXPECT_NEAR(xd.features(5, 0), 0.0, 1e-9);
+  EXPECT_NEAR(xd.features(5, 1), 0.8, 1e-6);
+  EXPECT_NEAR(xd.features(5, 2), 0.0, 1e-9);
+  EXPECT_NEAR(xd.features(5, 3), 0.8, 1e-6);
+  EXPECT_TRUE(xd.features.row(6).isZero());
   // Segments built without their (s, a) cannot be extended.
   d.inputs.resize(0, 0);
   EXPECT_THROW(withInputMoments(d), Error);

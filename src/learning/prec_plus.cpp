@@ -28,8 +28,10 @@ PrecPlusConfig precPlusConfigFrom(const ConfigSection& section) {
   c.restarts = section.get<int>("restarts");
   c.features = section.get<std::string>("features");
   section.rejectUnknown();
-  if (c.features != kSprFeatures && c.features != kSprAndInputMoments)
-    section.fail("features", msg("is not ", kSprFeatures, " or ", kSprAndInputMoments));
+  if (c.features != kSprFeatures && c.features != kSprAndInputMoments &&
+      c.features != kSprAndInputMomentsAndDifferences)
+    section.fail("features", msg("is not ", kSprFeatures, ", ", kSprAndInputMoments, " or ",
+                                 kSprAndInputMomentsAndDifferences));
   if (c.init == "PREC" || c.init == "PREC+")
     section.fail("init", "cannot initialise PREC+ (name linear-fit or a baseline)");
   if (!(c.init_l2 > 0)) section.fail("init_l2", "is not > 0");
@@ -108,8 +110,8 @@ class PrecPlusClustering : public ClusteringMethod {
             : makeClusteringMethod(plus_.init, config_);
     const LabelledSegments* data = in.data;
     LabelledSegments extended;
-    if (plus_.features == kSprAndInputMoments) {
-      extended = withInputMoments(*in.data);
+    if (plus_.features != kSprFeatures) {
+      extended = withInputMoments(*in.data, plus_.features == kSprAndInputMomentsAndDifferences);
       data = &extended;
     }
     restart_elbo_.clear();
@@ -158,7 +160,7 @@ const bool kRegistered = registerClusteringMethod(
 
 }  // namespace
 
-LabelledSegments withInputMoments(const LabelledSegments& data) {
+LabelledSegments withInputMoments(const LabelledSegments& data, bool step_differences) {
   validate(data);
   if (data.inputs.size() == 0)
     throw Error(msg("PREC+ features: ", kSprAndInputMoments,
@@ -174,8 +176,17 @@ LabelledSegments withInputMoments(const LabelledSegments& data) {
   const nn::Matrix z = ((x.colwise() - mean).array().colwise() * inv_std.array()).cast<float>();
   LabelledSegments out = data;
   out.inputs.resize(0, 0);
-  out.features.resize(data.features.rows() + 2 * z.rows(), data.features.cols());
-  out.features << data.features, z, z.array().square().matrix();
+  if (!step_differences) {
+    out.features.resize(data.features.rows() + 2 * z.rows(), data.features.cols());
+    out.features << data.features, z, z.array().square().matrix();
+    return out;
+  }
+  nn::Matrix differences = nn::Matrix::Zero(z.rows(), z.cols());
+  const int t_len = data.segment_length;
+  for (Eigen::Index c = 0; c < z.cols(); ++c)
+    if (c % t_len != 0) differences.col(c) = (z.col(c) - z.col(c - 1)).array().square().matrix();
+  out.features.resize(data.features.rows() + 3 * z.rows(), data.features.cols());
+  out.features << data.features, z, z.array().square().matrix(), differences;
   return out;
 }
 
