@@ -1,5 +1,6 @@
 // PREC+ (prec_plus.h): registered, deterministic per seed, at least as good as PREC on
-// synthetic known groups, restarts chosen by the final leaky ELBO, config errors name the key.
+// synthetic known groups, restarts chosen by the final leaky ELBO, the features value picks the
+// input, config errors name the key.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include "learning/learning_test_config.h"
 #include "learning/prec_plus.h"
 #include "learning/synthetic_labels_test_support.h"
+#include "util/error.h"
 
 namespace prec::learning {
 namespace {
@@ -148,6 +150,41 @@ TEST(PrecPlus, InputMomentsAreZScoredInputsAndTheirSquares) {
   // Segments built without their (s, a) cannot be extended.
   d.inputs.resize(0, 0);
   EXPECT_THROW(withInputMoments(d), Error);
+}
+
+// The config value picks PREC+'s input, and cluster() passes it on: without (s, a) the refusal
+// names the value that was asked for.
+TEST(PrecPlus, FeaturesValueChoosesTheInput) {
+  LabelledSegments d = threeGroups().data;
+  d.inputs = d.features.topRows(3);
+  const Eigen::Index f = d.features.rows(), n = d.inputs.rows();
+  EXPECT_EQ(precPlusInput(d, kSprFeatures).features, d.features);
+  const LabelledSegments moments = precPlusInput(d, kSprAndInputMoments);
+  ASSERT_EQ(moments.features.rows(), f + 2 * n);
+  EXPECT_EQ(moments.features, withInputMoments(d, false).features);
+  const LabelledSegments differences = precPlusInput(d, kSprAndInputMomentsAndDifferences);
+  ASSERT_EQ(differences.features.rows(), f + 3 * n);
+  EXPECT_EQ(differences.features, withInputMoments(d, true).features);
+  try {
+    precPlusInput(d, "raw");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("features: raw is not spr"), std::string::npos);
+  }
+
+  d.inputs.resize(0, 0);
+  for (const char* value : {kSprAndInputMoments, kSprAndInputMomentsAndDifferences}) {
+    Config config = paperConfig(kSmallSchedule);
+    config.overlay(Config::parse(msg("{prec_plus: {features: ", value, "}}"), "test"));
+    try {
+      makeClusteringMethod("PREC+", clusteringConfigFrom(config))->cluster({&d, nullptr}, 3, 0);
+      FAIL() << value;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(msg("features: ", value, " needs each step's (s, a)")),
+                std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 // With the group signal only in the inputs (two noise rows stand for the SPR features), the

@@ -18,6 +18,14 @@
 #include "util/error.h"
 
 namespace prec::learning {
+namespace {
+
+// The three values of the key `features`, as the errors list them.
+std::string featureValues() {
+  return msg(kSprFeatures, ", ", kSprAndInputMoments, " or ", kSprAndInputMomentsAndDifferences);
+}
+
+}  // namespace
 
 PrecPlusConfig precPlusConfigFrom(const ConfigSection& section) {
   PrecPlusConfig c;
@@ -30,8 +38,7 @@ PrecPlusConfig precPlusConfigFrom(const ConfigSection& section) {
   section.rejectUnknown();
   if (c.features != kSprFeatures && c.features != kSprAndInputMoments &&
       c.features != kSprAndInputMomentsAndDifferences)
-    section.fail("features", msg("is not ", kSprFeatures, ", ", kSprAndInputMoments, " or ",
-                                 kSprAndInputMomentsAndDifferences));
+    section.fail("features", "is not " + featureValues());
   if (c.init == "PREC" || c.init == "PREC+")
     section.fail("init", "cannot initialise PREC+ (name linear-fit or a baseline)");
   if (!(c.init_l2 > 0)) section.fail("init_l2", "is not > 0");
@@ -110,8 +117,8 @@ class PrecPlusClustering : public ClusteringMethod {
             : makeClusteringMethod(plus_.init, config_);
     const LabelledSegments* data = in.data;
     LabelledSegments extended;
-    if (plus_.features != kSprFeatures) {
-      extended = withInputMoments(*in.data, plus_.features == kSprAndInputMomentsAndDifferences);
+    if (plus_.features != kSprFeatures) {  // spr reads the segments as they are, uncopied
+      extended = precPlusInput(*in.data, plus_.features);
       data = &extended;
     }
     restart_elbo_.clear();
@@ -163,7 +170,8 @@ const bool kRegistered = registerClusteringMethod(
 LabelledSegments withInputMoments(const LabelledSegments& data, bool step_differences) {
   validate(data);
   if (data.inputs.size() == 0)
-    throw Error(msg("PREC+ features: ", kSprAndInputMoments,
+    throw Error(msg("PREC+ features: ",
+                    step_differences ? kSprAndInputMomentsAndDifferences : kSprAndInputMoments,
                     " needs each step's (s, a) (labelledSegmentsFrom fills them)"));
   // Rows, not columns, so standardizeColumns would need two transposes of a (obs + act) x S*T
   // matrix; its divide also differs from this multiply by an ulp, which would move the stored
@@ -188,6 +196,13 @@ LabelledSegments withInputMoments(const LabelledSegments& data, bool step_differ
   out.features.resize(data.features.rows() + 3 * z.rows(), data.features.cols());
   out.features << data.features, z, z.array().square().matrix(), differences;
   return out;
+}
+
+LabelledSegments precPlusInput(const LabelledSegments& data, const std::string& features) {
+  if (features == kSprFeatures) return data;
+  if (features == kSprAndInputMoments) return withInputMoments(data, false);
+  if (features == kSprAndInputMomentsAndDifferences) return withInputMoments(data, true);
+  throw Error(msg("PREC+ features: ", features, " is not ", featureValues()));
 }
 
 Eigen::MatrixXd linearFitWeights(const LabelledSegments& data, double l2) {

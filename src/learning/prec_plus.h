@@ -61,6 +61,12 @@ Eigen::MatrixXd linearFitWeights(const LabelledSegments& data, double l2);
 // prec::Error when data.inputs is empty.
 LabelledSegments withInputMoments(const LabelledSegments& data, bool step_differences = false);
 
+// What PREC+'s linear fits and heads see for the key `features` (one of the three values
+// above): `data` as it is for spr, else withInputMoments, with the step differences for the
+// third value. Throws prec::Error naming the value when it is none of the three, or when it
+// needs (s, a) and data.inputs is empty.
+LabelledSegments precPlusInput(const LabelledSegments& data, const std::string& features);
+
 // The linear-fit initialisation: linearFitWeights clustered by the shared k-means
 // (`kmeans_restarts` k-means++ starts, seeded with `seed`).
 std::vector<int> linearFitAssignment(const LabelledSegments& data, int k, double l2,
