@@ -1,5 +1,6 @@
 // `prec eval clustering`: the seed's Table 1 (src/eval/clustering_experiment). Thin: flags,
 // printing and writing the tables.
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -29,7 +30,7 @@ const char* kUsage =
     "usage: prec eval clustering [--envs all|hopper,...] [--dists all|three_groups,...]\n"
     "          [--k 2,3,5] [--seeds 0,1,2] [--methods all|PREC,...] [--config FILE]\n"
     "          [--config-dir DIR] [--pools PATTERN] [--noise 0] [--heldout-share 0]\n"
-    "          [--out results/clustering] [--finished-only]\n"
+    "          [--out results/clustering] [--finished-only] [--table-suffix NAME]\n"
     "  --config      run config: spr, baselines, reward_heads, em, data and noise all come\n"
     "                from it (default DIR/paper.yaml)\n"
     "  --config-dir  descriptors.yaml and users.yaml (default ./config, then the installed\n"
@@ -39,7 +40,10 @@ const char* kUsage =
     "                and report each partition's held-out label accuracy (0: every label\n"
     "                clusters, the seed's protocol; runs of another share go in another --out)\n"
     "  finished runs (JSON under OUT/runs/) are read back, not redone; the others are computed\n"
-    "  --finished-only  tables from finished runs only: a missing run is an error naming it\n";
+    "  --finished-only  tables from finished runs only: a missing run is an error naming it\n"
+    "  --table-suffix NAME  write OUT/table1_NAME.md and OUT/per_env_NAME.md (letters, digits,\n"
+    "                '_' and '-'), leaving OUT/table1.md and OUT/per_env.md as they are: for\n"
+    "                a table over some of OUT's runs (one K, some seeds) beside the full one\n";
 
 template <typename T>
 std::vector<T> numbers(const std::string& flag, const std::string& s) {
@@ -55,6 +59,16 @@ std::vector<T> numbers(const std::string& flag, const std::string& s) {
     }
   }
   return out;
+}
+
+// "" for the default table names, else "_NAME"; NAME must stay one plain file-name part.
+std::string tableSuffix(const std::string& name) {
+  if (name.empty()) return "";
+  for (const char c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-')
+      throw Error(
+          msg("flag --table-suffix: '", name, "' may hold only letters, digits, '_' and '-'"));
+  return "_" + name;
 }
 
 // `prec eval welfare RUN --truth LABELS`: what each scripted user gets from the run's bundle.
@@ -108,7 +122,8 @@ int runEval(const std::vector<std::string>& args) {
   }
   const Flags f(args, 2,
                 {"envs", "dists", "k", "seeds", "methods", "config", "config-dir", "pools", "noise",
-                 "heldout-share", "out", "finished-only"});
+                 "heldout-share", "out", "finished-only", "table-suffix"});
+  const std::string suffix = tableSuffix(f.get("table-suffix", ""));
   eval::ClusteringExperimentConfig spec;
   const std::string envs = f.get("envs", "all");
   spec.envs = envs == "all" ? robots::robotNames() : splitList(envs);
@@ -135,11 +150,12 @@ int runEval(const std::vector<std::string>& args) {
   const std::string t1 = eval::table1Markdown(runs, spec.methods, spec.ks);
   const std::string per_env = eval::perEnvMarkdown(runs, spec.methods, spec.ks);
   std::printf("## Table 1 (mean over envs)\n\n%s\n## Per env\n%s", t1.c_str(), per_env.c_str());
-  // The files say which runs they cover: a call over a subset of OUT's runs replaces them.
+  // The files say which runs they cover: a call over a subset of OUT's runs replaces them,
+  // unless --table-suffix gives the subset its own names.
   const std::string made_by = "Made by `" + commandLine(args) + "`\n\n";
   std::filesystem::create_directories(spec.out_dir);
-  std::ofstream(spec.out_dir + "/table1.md") << made_by << t1;
-  std::ofstream(spec.out_dir + "/per_env.md") << made_by << per_env;
+  std::ofstream(spec.out_dir + "/table1" + suffix + ".md") << made_by << t1;
+  std::ofstream(spec.out_dir + "/per_env" + suffix + ".md") << made_by << per_env;
   return 0;
 }
 

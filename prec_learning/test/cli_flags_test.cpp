@@ -119,19 +119,23 @@ TEST(CliFlags, EverySubcommandRejectsAMistypedFlagBeforeWorking) {
   }
 }
 
+// One finished Random run of four users (two groups) under OUT; the read-back needs no pool.
+void writeOneFinishedRun(const std::filesystem::path& out) {
+  std::filesystem::create_directories(out / "runs/hopper/edge/seed0");
+  std::ofstream(out / "runs/hopper/edge/seed0/random_k2.json")
+      << R"({"env": "hopper", "dist": "edge", "seed": 0, "k": 2, "method": "Random",
+             "sh": 0.25, "ch": 3.0, "defined": true, "non_empty": 2, "seconds": 0.1,
+             "empty_clusters": null, "users": [{"w": [1, 0, 0]}, {"w": [0.9, 0.1, 0]},
+             {"w": [0, 0, 1]}, {"w": [0, 0.1, 0.9]}]})";
+}
+
 // The table files name the command that wrote them: a call over some of OUT's runs
 // replaces the tables, so they must say which runs they cover.
 TEST(CliFlags, EvalClusteringTablesNameTheCommandThatMadeThem) {
   namespace fs = std::filesystem;
   const fs::path out = fs::temp_directory_path() / "prec_cli_tables_test";
   fs::remove_all(out);
-  fs::create_directories(out / "runs/hopper/edge/seed0");
-  // One finished Random run of four users (two groups); the read-back needs no pool.
-  std::ofstream(out / "runs/hopper/edge/seed0/random_k2.json")
-      << R"({"env": "hopper", "dist": "edge", "seed": 0, "k": 2, "method": "Random",
-             "sh": 0.25, "ch": 3.0, "defined": true, "non_empty": 2, "seconds": 0.1,
-             "empty_clusters": null, "users": [{"w": [1, 0, 0]}, {"w": [0.9, 0.1, 0]},
-             {"w": [0, 0, 1]}, {"w": [0, 0.1, 0.9]}]})";
+  writeOneFinishedRun(out);
   const std::string args =
       "eval clustering --envs hopper --dists edge --k 2 --seeds 0"
       " --methods Random --finished-only --config-dir " PREC_CONFIG_DIR " --out " +
@@ -144,6 +148,42 @@ TEST(CliFlags, EvalClusteringTablesNameTheCommandThatMadeThem) {
     EXPECT_EQ(text.rfind("Made by `prec " + args + "`\n", 0), 0u) << name << ":\n" << text;
     EXPECT_NE(text.find("| Random | **0.250** |"), std::string::npos) << name << ":\n" << text;
   }
+  fs::remove_all(out);
+}
+
+// A table over some of OUT's runs goes under its own name; the full tables stay as they were.
+TEST(CliFlags, EvalClusteringTableSuffixNamesTheFilesItWrites) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / "prec_cli_table_suffix_test";
+  fs::remove_all(out);
+  writeOneFinishedRun(out);
+  for (const char* name : {"table1.md", "per_env.md"}) std::ofstream(out / name) << "full table\n";
+  const std::string args =
+      "eval clustering --envs hopper --dists edge --k 2 --seeds 0 --methods Random"
+      " --finished-only --table-suffix k2_seed-0 --config-dir " PREC_CONFIG_DIR " --out " +
+      out.string();
+  const auto [status, printed] = runPrec(args);
+  ASSERT_EQ(status, 0) << printed;
+  const auto read = [&](const char* name) {
+    std::ifstream in(out / name);
+    return std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  };
+  for (const char* name : {"table1_k2_seed-0.md", "per_env_k2_seed-0.md"}) {
+    const std::string text = read(name);
+    EXPECT_EQ(text.rfind("Made by `prec " + args + "`\n", 0), 0u) << name << ":\n" << text;
+    EXPECT_NE(text.find("| Random | **0.250** |"), std::string::npos) << name << ":\n" << text;
+  }
+  EXPECT_EQ(read("table1.md"), "full table\n");
+  EXPECT_EQ(read("per_env.md"), "full table\n");
+
+  // A suffix that would leave OUT (or is no plain name) is refused by flag and value.
+  const auto [bad_status, bad_out] = runPrec(
+      "eval clustering --envs hopper --dists edge --k 2 --seeds 0 --methods Random"
+      " --finished-only --table-suffix ../x --config-dir " PREC_CONFIG_DIR " --out " +
+      out.string());
+  EXPECT_EQ(bad_status, 1) << bad_out;
+  EXPECT_NE(bad_out.find("flag --table-suffix: '../x'"), std::string::npos) << bad_out;
+  EXPECT_FALSE(fs::exists(out / "table1_../x.md"));
   fs::remove_all(out);
 }
 
