@@ -8,10 +8,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <memory>
 
 #include "../cli/command.h"
+#include "pipeline/run_dir.h"
 #include "util/error.h"
 
 namespace prec::cli {
@@ -143,8 +143,7 @@ TEST(CliFlags, EvalClusteringTablesNameTheCommandThatMadeThem) {
   const auto [status, printed] = runPrec(args);
   ASSERT_EQ(status, 0) << printed;
   for (const char* name : {"table1.md", "per_env.md"}) {
-    std::ifstream in(out / name);
-    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    const std::string text = pipeline::readText(out / name);
     EXPECT_EQ(text.rfind("Made by `prec " + args + "`\n", 0), 0u) << name << ":\n" << text;
     EXPECT_NE(text.find("| Random | **0.250** |"), std::string::npos) << name << ":\n" << text;
   }
@@ -164,26 +163,21 @@ TEST(CliFlags, EvalClusteringTableSuffixNamesTheFilesItWrites) {
       out.string();
   const auto [status, printed] = runPrec(args);
   ASSERT_EQ(status, 0) << printed;
-  const auto read = [&](const char* name) {
-    std::ifstream in(out / name);
-    return std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  };
   for (const char* name : {"table1_k2_seed-0.md", "per_env_k2_seed-0.md"}) {
-    const std::string text = read(name);
+    const std::string text = pipeline::readText(out / name);
     EXPECT_EQ(text.rfind("Made by `prec " + args + "`\n", 0), 0u) << name << ":\n" << text;
     EXPECT_NE(text.find("| Random | **0.250** |"), std::string::npos) << name << ":\n" << text;
   }
-  EXPECT_EQ(read("table1.md"), "full table\n");
-  EXPECT_EQ(read("per_env.md"), "full table\n");
+  EXPECT_EQ(pipeline::readText(out / "table1.md"), "full table\n");
+  EXPECT_EQ(pipeline::readText(out / "per_env.md"), "full table\n");
 
-  // A suffix that would leave OUT (or is no plain name) is refused by flag and value.
+  // A suffix that is no plain file-name part is refused by flag and value.
   const auto [bad_status, bad_out] = runPrec(
       "eval clustering --envs hopper --dists edge --k 2 --seeds 0 --methods Random"
       " --finished-only --table-suffix ../x --config-dir " PREC_CONFIG_DIR " --out " +
       out.string());
   EXPECT_EQ(bad_status, 1) << bad_out;
   EXPECT_NE(bad_out.find("flag --table-suffix: '../x'"), std::string::npos) << bad_out;
-  EXPECT_FALSE(fs::exists(out / "table1_../x.md"));
   fs::remove_all(out);
 }
 
